@@ -30,7 +30,7 @@ MPI_BUILD    ?= build-mpi
 MPI_PACKAGES := openmpi-bin libopenmpi-dev
 MPI_AVAILABLE := $(shell command -v mpicc >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1 && echo 1)
 
-.PHONY: all deps install-packages build run install man test test-fast test-asan test-mpi mpi mpi-deps bench bench-mpi bench-instr bench-design valgrind valgrind-run fuzz fuzz-deps clean
+.PHONY: all deps install-packages build run install man test test-fast test-asan test-mpi mpi mpi-deps bench bench-mpi bench-instr bench-design sample-forces-sweep valgrind valgrind-run fuzz fuzz-deps clean
 
 all: build
 
@@ -128,6 +128,11 @@ bench: build
 
 # Instruction counts of issue 13's table under callgrind (stable where
 # wall-clock is not; docs/performance.md).
+# run.sample_forces: interpolated against solved sample forces over every
+# shipped vehicle and bump (docs/simulation.md "Output samples"); ~4 min.
+sample-forces-sweep: build
+	@bash bench/sample_forces_sweep.sh $(BUILD)
+
 bench-instr: build
 	@command -v valgrind >/dev/null || { [ "$$(id -u)" = 0 ] && apt-get install -y -qq valgrind >/dev/null; } || \
 	  { echo "bumpsim: valgrind missing; run: sudo apt-get install -y valgrind"; exit 1; }

@@ -222,6 +222,9 @@ struct bs_half_sim {
     bs_error err;
     long rhs_evals;
     bs_tire_result tr[2];
+    double tr_x[2], tr_z[2]; /* m, the state's x and dz_f at which tr[i] was solved */
+    double kt[2];            /* N/m, each tyre's radial stiffness at its static load */
+    double tire_load[2];     /* N, each tyre's static load */
     double fs[2], comp[2];  /* N dynamic suspension forces, m compressions */
     double fdrive;          /* N */
     double road0;           /* m, the level road's height where the run starts */
@@ -237,36 +240,70 @@ static int seat_mass_index(const bs_half_sim *s, int j)
 
 int bs_half_sim_state_count(const bs_half_sim *s) { return s->nstate; }
 
-/* Accelerations at state y (f = dy/dt). */
-static int eval(bs_half_sim *s, const double y[], double f[])
+/* Solves tyre i at state y (into s->tr[i]). */
+static int solve_tire(bs_half_sim *s, int i, const double y[])
 {
-    s->rhs_evals++;
-    for (int k = 0; k < s->nstate; k++)
-        if (!isfinite(y[k])) {
-            s->st = bs_error_set(&s->err, BS_ENUMERIC,
-                                 "the state became non-finite (NaN or infinity)");
-            return GSL_EBADFUNC;
-        }
+    double xh = y[BS_HS_X] - i * s->def.wheelbase;
+    double zh = s->stat.hub_height[i] + y[BS_HS_ZF + 2 * i];
+    bs_status st = bs_tire_model_force(s->tm[i], s->prof, xh, zh, &s->tr[i], &s->err);
+    if (st != BS_OK) {
+        s->st = st;
+        bs_error_prefix(&s->err, "%s tyre", AXLE[i]);
+        return GSL_EBADFUNC;
+    }
+    s->tr_x[i] = y[BS_HS_X];
+    s->tr_z[i] = y[BS_HS_ZF + 2 * i];
+    return GSL_SUCCESS;
+}
+
+/* Axle i's suspension compression (m) and its rate (m/s) at state y. */
+static void compression(const bs_half_sim *s, int i, const double y[], double *c, double *cd)
+{
+    *c = y[BS_HS_ZF + 2 * i] - (y[BS_HS_Z] + s->s_axle[i] * y[BS_HS_TH]);
+    *cd = y[BS_HS_VF + 2 * i] - (y[BS_HS_VZ] + s->s_axle[i] * y[BS_HS_W]);
+}
+
+/* The ground's vertical force on one of axle i's tyres that the wheel's
+ * motion implies (N): (m_w dv_f/dt + the axle's static ground force + F_s)
+ * / tyres, with the state's derivative yd and axle i's suspension force fs. */
+static double wheel_fz(const bs_half_sim *s, int i, double fs, const double yd[])
+{
+    const bs_axle_def *ax = &s->def.axle[i];
+    return (ax->wheel_mass * yd[BS_HS_VF + 2 * i] + s->weight_axle[i] + fs) / ax->tires;
+}
+
+/* An output sample inside a step: its time, the interpolated state's
+ * derivative and each tyre's step (NULL: the tyres are solved). */
+typedef struct sample_at {
+    double t;
+    const double *yd;
+    const bs_sample_step *step; /* [2] */
+} sample_at;
+
+/* Accelerations at state y (f = dy/dt) with the tyre results s->tr. At an
+ * output sample (at not NULL) a tyre whose step interpolates gets its
+ * result here, F_z from the wheel's own equation (bs_sample_step), and the
+ * energy integrals' rates are left out (a sample does not need them). */
+static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_at *at)
+{
     const bs_half_def *d = &s->def;
     double fx = 0, fz[2], power = 0, dissip = 0;
     for (int i = 0; i < 2; i++) {
-        double xh = y[BS_HS_X] - i * d->wheelbase;
-        double zh = s->stat.hub_height[i] + y[BS_HS_ZF + 2 * i];
-        bs_status st = bs_tire_model_force(s->tm[i], s->prof, xh, zh, &s->tr[i], &s->err);
-        if (st != BS_OK) {
-            s->st = st;
-            bs_error_prefix(&s->err, "%s tyre", AXLE[i]);
-            return GSL_EBADFUNC;
-        }
         int nt = d->axle[i].tires;
-        fz[i] = nt * s->tr[i].fz;
-        fx += nt * s->tr[i].fx;
-        power += nt * (s->tr[i].fx * y[BS_HS_VX] + s->tr[i].fz * y[BS_HS_VF + 2 * i]);
-        double c = y[BS_HS_ZF + 2 * i] - (y[BS_HS_Z] + s->s_axle[i] * y[BS_HS_TH]);
-        double cd = y[BS_HS_VF + 2 * i] - (y[BS_HS_VZ] + s->s_axle[i] * y[BS_HS_W]);
+        double c, cd;
+        compression(s, i, y, &c, &cd);
         s->comp[i] = c;
         s->fs[i] = bs_suspension_force(s->sus[i], c, cd);
-        dissip += bs_suspension_damper_force(s->sus[i], cd) * cd;
+        if (at && at->step[i].interpolate) {
+            bs_sample_step_tire(&at->step[i], at->t, y[BS_HS_ZF + 2 * i],
+                                wheel_fz(s, i, s->fs[i], at->yd), &s->tr[i]);
+        }
+        fz[i] = nt * s->tr[i].fz;
+        fx += nt * s->tr[i].fx;
+        if (!at) {
+            power += nt * (s->tr[i].fx * y[BS_HS_VX] + s->tr[i].fz * y[BS_HS_VF + 2 * i]);
+            dissip += bs_suspension_damper_force(s->sus[i], cd) * cd;
+        }
     }
     double fbody = s->fs[0] + s->fs[1];
     double qth = s->s_axle[0] * s->fs[0] + s->s_axle[1] * s->fs[1];
@@ -333,8 +370,25 @@ static int eval(bs_half_sim *s, const double y[], double f[])
     f[s->se] = power;
     f[s->se + 1] = dissip;
     f[s->se + 2] = s->fdrive * y[BS_HS_VX];
+}
+
+/* Accelerations at state y; both tyres are solved there. */
+static int eval(bs_half_sim *s, const double y[], double f[])
+{
+    s->rhs_evals++;
+    for (int k = 0; k < s->nstate; k++)
+        if (!isfinite(y[k])) {
+            s->st = bs_error_set(&s->err, BS_ENUMERIC,
+                                 "the state became non-finite (NaN or infinity)");
+            return GSL_EBADFUNC;
+        }
+    for (int i = 0; i < 2; i++)
+        if (solve_tire(s, i, y) != GSL_SUCCESS)
+            return GSL_EBADFUNC;
+    dynamics(s, y, f, NULL);
     return GSL_SUCCESS;
 }
+
 
 int bs_half_sim_eval(bs_half_sim *s, const double y[], double f[])
 {
@@ -605,9 +659,12 @@ bs_half_sim *bs_half_sim_create(const bs_half_def *def, const bs_profile *profil
     /* the explicit integrator must resolve the fastest mode (issue 12) */
     {
         double kt[2];
-        for (int i = 0; i < 2; i++)
+        for (int i = 0; i < 2; i++) {
             kt[i] = bs_tire_model_flat_stiffness(s->tm[i],
                                                  s->rf[i] - (s->stat.hub_height[i] - s->road0));
+            s->kt[i] = kt[i];
+            s->tire_load[i] = s->weight_axle[i] / d->axle[i].tires;
+        }
         s->omega_max = omega_max(s, kt, s->omega_what, sizeof s->omega_what);
         if (bs_run_check_stiffness(run, s->omega_max, s->omega_what, err) != BS_OK) {
             bs_half_sim_free(s);
@@ -704,6 +761,8 @@ typedef struct sampler {
     bs_event_log log;
     bs_event_tracker lift[2], rim[2], bump[2], rebound[2], scrape;
     double last_t;
+    bs_sample_step step[2]; /* each tyre at the ends of the step being sampled */
+    const double *yd;       /* the interpolated state's derivative (inside a step) */
 } sampler;
 
 static void upd_max(double *m, double v, int first)
@@ -742,8 +801,15 @@ static int sample(sampler *sp, double t, const double y[])
     bs_half_sim *s = sp->s;
     const bs_half_def *d = &s->def;
     double f[MAX_STATE];
-    if (eval(s, y, f) != GSL_SUCCESS)
+    if (sp->step[0].interpolate || sp->step[1].interpolate) {
+        for (int i = 0; i < 2; i++)
+            if (!sp->step[i].interpolate && solve_tire(s, i, y) != GSL_SUCCESS)
+                return 0;
+        const sample_at at = {t, sp->yd, sp->step};
+        dynamics(s, y, f, &at);
+    } else if (eval(s, y, f) != GSL_SUCCESS) {
         return 0;
+    }
     bs_half_summary *m = sp->sum;
     int first = sp->next == 0;
     double h = d->cg_height;
@@ -834,8 +900,10 @@ static int sample(sampler *sp, double t, const double y[])
     return 1;
 }
 
-static int sample_cb(void *user, double t, const double y[])
+static int sample_cb(void *user, double t, const double y[], const double yd[])
 {
+    sampler *sp = user;
+    sp->yd = yd;
     return sample(user, t, y);
 }
 
@@ -905,9 +973,11 @@ bs_status bs_half_sim_run(bs_half_sim *s, double speed_ms, bs_channels *series,
         sum->seat[k].head_az_max_ms2 = s->seat_head[k] >= 0 ? 0.0 : NAN;
     if (eval(s, y, f) != GSL_SUCCESS || !sample(&sp, 0.0, y))
         goto fail;
-    double t = 0.0, ys[MAX_STATE];
+    double t = 0.0, ys[MAX_STATE] = {0}, yds[MAX_STATE], fe[MAX_STATE];
     double t_end = run->max_time;
     int cleared = 0;
+    for (int i = 0; i < 2; i++)
+        bs_sample_step_start(&sp.step[i], 0.0, &s->tr[i]);
     bs_integrator_reset(s->it);
     while (t < t_end) {
         double t0 = t;
@@ -923,7 +993,31 @@ bs_status bs_half_sim_run(bs_half_sim *s, double speed_ms, bs_channels *series,
                                      t, gsl_strerror(gs));
             goto fail;
         }
-        if (!bs_sample_hermite((size_t)n, sp.dt, &sp.next, t0, yp, fp, t, y, f, ys, sample_cb, &sp))
+        /* the stepper's last evaluation is at the new state (dydt_out); if
+         * it was not, solve there */
+        if (!(s->tr_x[0] == y[BS_HS_X] && s->tr_z[0] == y[BS_HS_ZF] &&
+              s->tr_x[1] == y[BS_HS_X] && s->tr_z[1] == y[BS_HS_ZF + 2]) &&
+            eval(s, y, fe) != GSL_SUCCESS)
+            goto fail;
+        int mid = 0;
+        double ym[2 * MAX_STATE];
+        for (int i = 0; i < 2; i++) {
+            bs_sample_step *st = &sp.step[i];
+            bs_sample_step_next(st, run->sample_forces == BS_SAMPLE_INTERPOLATE,
+                                BS_SAMPLE_FZ_MIN * s->tire_load[i], yp[BS_HS_ZF + 2 * i], t,
+                                y[BS_HS_ZF + 2 * i], &s->tr[i]);
+            if (!st->interpolate)
+                continue;
+            if (!mid++)
+                bs_hermite_mid((size_t)s->se, t - t0, yp, fp, y, f, ym, ym + s->se);
+            double c, cd;
+            compression(s, i, ym, &c, &cd);
+            double fzm = wheel_fz(s, i, bs_suspension_force(s->sus[i], c, cd), ym + s->se);
+            bs_sample_step_check(st, s->kt[i], ym[BS_HS_ZF + 2 * i], fzm,
+                                 BS_SAMPLE_FZ_TOL * s->tire_load[i]);
+        }
+        if (!bs_sample_hermite((size_t)s->se, sp.dt, &sp.next, t0, yp, fp, t, y, f, ys, yds,
+                               sample_cb, &sp))
             goto fail;
         if (!cleared && y[BS_HS_X] > x_clear) {
             cleared = 1;

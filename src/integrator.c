@@ -1,6 +1,7 @@
 /* Time integration, output sampling and event logs of a crossing. */
 #include "integrator.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -146,9 +147,10 @@ void bs_integrator_stats(const bs_integrator *it, long *steps, long *failed)
     }
 }
 
-int bs_sample_hermite(size_t n, double dt, long *next, double t0, const double y0[],
-                      const double f0[], double t1, const double y1[], const double f1[],
-                      double y[], bs_sample_fn fn, void *user)
+int bs_sample_hermite(size_t n, double dt, long *next, double t0, const double *restrict y0,
+                      const double *restrict f0, double t1, const double *restrict y1,
+                      const double *restrict f1, double *restrict y, double *restrict yd,
+                      bs_sample_fn fn, void *user)
 {
     double h = t1 - t0;
     for (;;) {
@@ -161,14 +163,91 @@ int bs_sample_hermite(size_t n, double dt, long *next, double t0, const double y
         }
         double th = h > 0 ? (ts - t0) / h : 1.0;
         double th2 = th * th, th3 = th2 * th;
-        double h00 = 2 * th3 - 3 * th2 + 1, h10 = th3 - 2 * th2 + th;
-        double h01 = -2 * th3 + 3 * th2, h11 = th3 - th2;
-        for (size_t k = 0; k < n; k++)
-            y[k] = h00 * y0[k] + h10 * h * f0[k] + h01 * y1[k] + h11 * h * f1[k];
-        if (!fn(user, ts, y))
+        double h00 = 2 * th3 - 3 * th2 + 1, h10 = (th3 - 2 * th2 + th) * h;
+        double h01 = -2 * th3 + 3 * th2, h11 = (th3 - th2) * h;
+        /* d/dt: (6 th^2 - 6 th) (y1 - y0) / h + (3 th^2 - 4 th + 1) f0 + (3 th^2 - 2 th) f1 */
+        double g = h > 0 ? 6 * (th - th2) / h : 0.0, g0 = 3 * th2 - 4 * th + 1, g1 = 3 * th2 - 2 * th;
+        for (size_t k = 0; k < n; k++) {
+            y[k] = h00 * y0[k] + h10 * f0[k] + h01 * y1[k] + h11 * f1[k];
+            yd[k] = g * (y1[k] - y0[k]) + g0 * f0[k] + g1 * f1[k];
+        }
+        if (!fn(user, ts, y, yd))
             return 0;
     }
     return 1;
+}
+
+void bs_sample_step_start(bs_sample_step *st, double t, const bs_tire_result *tr)
+{
+    memset(st, 0, sizeof *st);
+    st->t1 = t;
+    st->b = *tr;
+}
+
+/* The tyre on one level stretch, in contact, clear of the rim, loaded. */
+static int firm(const bs_tire_result *tr, double fz_min)
+{
+    return tr->flat && tr->contact_nodes > 0 && !tr->rim_contact && tr->fz > fz_min;
+}
+
+void bs_sample_step_next(bs_sample_step *st, int allow, double fz_min, double z0, double t1,
+                         double z1, const bs_tire_result *b)
+{
+    /* three firm ends in a row: the step before's start, this step's ends */
+    int before = st->t0 < st->t1 && firm(&st->a, fz_min) && firm(&st->b, fz_min);
+    st->t_before = st->t0;
+    st->fz_before = st->a.fz;
+    st->a = st->b;
+    st->b = *b;
+    st->t0 = st->t1;
+    st->t1 = t1;
+    st->z0 = z0;
+    st->z1 = z1;
+    st->interpolate = allow && before && t1 > st->t0 && firm(b, fz_min);
+    st->inv_h = st->interpolate ? 1.0 / (t1 - st->t0) : 0.0;
+}
+
+void bs_sample_step_check(bs_sample_step *st, double kt, double z_mid, double fz_mid, double tol)
+{
+    /* the parabola through (t_before, fz_before), (t0, a.fz), (t1, b.fz) in
+     * th = (t - t0) / h: a.fz + (rise - c2) th + c2 th^2, with the step's rise,
+     * the step before's slope (in units of h; q = its length over h) and
+     * c2 from the two */
+    double h = st->t1 - st->t0, q = (st->t0 - st->t_before) / h;
+    double rise = st->b.fz - st->a.fz, slope_before = (st->a.fz - st->fz_before) / q;
+    double c2 = (rise - slope_before) / (1.0 + q);
+    double mid = st->a.fz + 0.5 * (rise - c2) + 0.25 * c2;
+    mid -= kt * (z_mid - 0.5 * (st->z0 + st->z1));
+    if (!(fabs(fz_mid - mid) <= tol))
+        st->interpolate = 0;
+}
+
+void bs_sample_step_tire(const bs_sample_step *st, double t, double z, double fz,
+                         bs_tire_result *out)
+{
+    const bs_tire_result *a = &st->a, *b = &st->b;
+    double th = (t - st->t0) * st->inv_h, u = 1.0 - th;
+    double dz = z - (u * st->z0 + th * st->z1); /* the hub off the chord */
+    out->fx = u * a->fx + th * b->fx;
+    out->fz = fz;
+    out->contact_nodes = (int)(u * a->contact_nodes + th * b->contact_nodes + 0.5);
+    out->contact_length = u * a->contact_length + th * b->contact_length;
+    out->deflection = u * a->deflection + th * b->deflection - dz;
+    out->rim_contact = 0;
+    out->rim_penetration = 0.0;
+    out->fx_rim = out->fz_rim = 0.0;
+    out->iterations = 0;
+    out->cold = 0;
+    out->flat = 1;
+}
+
+void bs_hermite_mid(size_t n, double h, const double y0[], const double f0[], const double y1[],
+                    const double f1[], double y[], double yd[])
+{
+    for (size_t k = 0; k < n; k++) {
+        y[k] = 0.5 * (y0[k] + y1[k]) + 0.125 * h * (f0[k] - f1[k]);
+        yd[k] = 1.5 * (y1[k] - y0[k]) / h - 0.25 * (f0[k] + f1[k]);
+    }
 }
 
 void bs_event_begin(const bs_event_log *log, bs_event_tracker *tk, bs_event_kind k, int site,

@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "bumpsim/sim.h"
+#include "bumpsim/tire.h"
 
 /* f = dy/dt at y; GSL_SUCCESS, or GSL_EBADFUNC with the model's own error set. */
 typedef int (*bs_ode_fn)(void *user, const double y[], double f[]);
@@ -36,15 +37,85 @@ long bs_integrator_attempts(const bs_integrator *it);
 bs_status bs_integrator_budget(bs_integrator *it, double t, const char *what, double omega,
                                bs_error *err);
 
-/* Called at each output time with the interpolated state; 0 stops. */
-typedef int (*bs_sample_fn)(void *user, double t, const double y[]);
+/* Called at each output time with the interpolated state y and its time
+ * derivative yd; 0 stops. */
+typedef int (*bs_sample_fn)(void *user, double t, const double y[], const double yd[]);
 
 /* Calls fn at every grid time next*dt in (t0, t1] (next counts up) with the
- * cubic Hermite interpolant of the step (t0, y0, f0) -> (t1, y1, f1); y is
- * room for n values. Returns 0 when fn stopped. */
-int bs_sample_hermite(size_t n, double dt, long *next, double t0, const double y0[],
-                      const double f0[], double t1, const double y1[], const double f1[],
-                      double y[], bs_sample_fn fn, void *user);
+ * cubic Hermite interpolant of the step (t0, y0, f0) -> (t1, y1, f1) and its
+ * derivative (which meets f0 and f1 at the ends and has the step's mean
+ * slope (y1 - y0) / h), for the first n states (the samples need no more:
+ * the energy integrals come last and are read at the end of the run) into
+ * y and yd (room for n values each; the rest of y is left as it is).
+ * Returns 0 when fn stopped. */
+int bs_sample_hermite(size_t n, double dt, long *next, double t0, const double *restrict y0,
+                      const double *restrict f0, double t1, const double *restrict y1,
+                      const double *restrict f1, double *restrict y, double *restrict yd,
+                      bs_sample_fn fn, void *user);
+
+/* The tyre between the ends of an integrator step, for the output samples
+ * inside it (run.sample_forces = interpolate; one per tyre). The ends are
+ * solved (the stepper's last evaluation is at the new state). A step
+ * qualifies when the ground under the tyre is one level stretch at both
+ * ends and at the start of the step before (the tyre's flat path), the
+ * tyre is in contact, clear of the rim and carries more than fz_min at all
+ * three, and the mid-step check below passes; its
+ * samples are then not solved: the model derives the vertical force from
+ * its own interpolated state (the wheel's acceleration is the derivative of
+ * the step's Hermite interpolant, which meets the solved accelerations at
+ * the ends and has the step's mean, so F_z = m_w a_w + suspension force +
+ * weight honours the impulse the integrator applied), and the rest is
+ * linear in time. Elsewhere (on the profile, near lift-off or the rim) every
+ * sample is solved: there the force has kinks (a contact patch that starts,
+ * ends or meets a corner) that no interpolation between step ends catches
+ * to 0.1 %. docs/simulation.md "Output samples"; tests/test_sample_forces.c. */
+typedef struct bs_sample_step {
+    int interpolate;     /* 1: the samples in the step take the interpolated tyre */
+    double t_before;     /* s, the start of the step before */
+    double fz_before;    /* N, the solved F_z there */
+    double t0, t1;       /* s, the step's ends */
+    double inv_h;        /* 1/s, 1 / (t1 - t0) */
+    double z0, z1;       /* m, the hub's height at the ends (any fixed datum) */
+    bs_tire_result a, b; /* the solved tyre at t0 and t1 */
+} bs_sample_step;
+
+/* Output samples inside a step interpolate the tyre when both ends carry
+ * more than this share of the tyre's static load, and the mid-step check
+ * agrees to within this share of it. Over the shipped vehicles and bumps at
+ * 10-60 km/h every peak and comfort value stays within 1.1e-6 of solving at
+ * every sample (make sample-forces-sweep; tests/test_sample_forces.c,
+ * docs/simulation.md); at 1e-3 instead of 1e-4 the city bus's rear F_z
+ * moved by 1.9e-4 (the check's tolerance, 30 N on its tyre, let a step's
+ * derived force be 7 N off). */
+#define BS_SAMPLE_FZ_MIN 0.1
+#define BS_SAMPLE_FZ_TOL 1e-4
+
+/* Starts a run at time t with the tyre tr solved there. */
+void bs_sample_step_start(bs_sample_step *st, double t, const bs_tire_result *tr);
+/* The next step, from the previous end to (t1, z1, b); z0 is the hub's
+ * height at its start; allow: the run interpolates at all. Sets interpolate
+ * from the ends alone; the caller then checks the step with
+ * bs_sample_step_check. */
+void bs_sample_step_next(bs_sample_step *st, int allow, double fz_min, double z0, double t1,
+                         double z1, const bs_tire_result *b);
+/* The mid-step check: fz_mid (N) is the model's derived F_z at mid-step with
+ * the hub at z_mid; it must agree to within tol (N) with the parabola
+ * through the solved F_z at the last three step ends, corrected for the
+ * hub's departure from the chord by the radial stiffness kt (N/m). Both
+ * are third-order estimates with different error terms, so their
+ * difference measures the error of either (a kink, or a wheel-hop
+ * oscillation too fast for the step). Clears interpolate when they
+ * disagree. */
+void bs_sample_step_check(bs_sample_step *st, double kt, double z_mid, double fz_mid, double tol);
+/* The tyre at time t inside the step with the derived vertical force fz
+ * (N) and the hub at z: fz; F_x, the contact length linear in time; the
+ * deflection linear less the hub's departure from the chord; the contact
+ * nodes rounded; no rim contact. */
+void bs_sample_step_tire(const bs_sample_step *st, double t, double z, double fz,
+                         bs_tire_result *out);
+/* The Hermite interpolant at mid-step: y (n values) and its derivative yd. */
+void bs_hermite_mid(size_t n, double h, const double y0[], const double f0[], const double y1[],
+                    const double f1[], double y[], double yd[]);
 
 /* The events of a run: starts, durations, the count dropped past max. */
 typedef struct bs_event_log {

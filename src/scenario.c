@@ -64,6 +64,13 @@ static const char *method_name(int v)
 
 static const bs_key_enum METHOD_ENUM = { BS_METHOD_RK4 + 1, method_name, NULL };
 
+static const char *sample_forces_name(int v)
+{
+    return v >= 0 && v <= BS_SAMPLE_SOLVE ? bs_sample_forces_name((bs_sample_forces)v) : NULL;
+}
+
+static const bs_key_enum SAMPLE_FORCES_ENUM = { BS_SAMPLE_SOLVE + 1, sample_forces_name, NULL };
+
 static const char *speed_mode_name(int v)
 {
     return v >= 0 && v <= BS_SPEED_CONSTANT ? bs_speed_mode_name((bs_speed_mode)v) : NULL;
@@ -101,6 +108,7 @@ const char *bs_vehicle_model_name(bs_vehicle_model m)
 /* Enumeration values are stored through an int. */
 _Static_assert(sizeof(bs_method) == sizeof(int), "enum keys are stored as int");
 _Static_assert(sizeof(bs_speed_mode) == sizeof(int), "enum keys are stored as int");
+_Static_assert(sizeof(bs_sample_forces) == sizeof(int), "enum keys are stored as int");
 _Static_assert(sizeof(bs_profile_shape) == sizeof(int), "enum keys are stored as int");
 
 /* ---- the key table ---- */
@@ -300,6 +308,9 @@ static const bs_scenario_key KEYS[] = {
             "work budget: integrator steps one crossing may take (>= 1000)"),
     KEY_DOUBLE("run", "stop_speed", run.stop_speed, "m/s",
                "coasting below this speed before clearing the profile counts as stopped"),
+    KEY_ENUM("run", "sample_forces", run.sample_forces, SAMPLE_FORCES_ENUM,
+             "the tyre's force at an output sample: interpolate (inside a step on level road, "
+             "from its solved ends) or solve (at every sample)"),
 
     KEY_LIST("assess", "speeds_kmh", assess_speeds_kmh, "km/h",
              "speeds of the sweep of bumpsim assess (> 0; ranges START:STOP:STEP allowed)"),

@@ -55,6 +55,22 @@ bs_status bs_speed_mode_parse(const char *name, bs_speed_mode *m)
     return BS_OK;
 }
 
+const char *bs_sample_forces_name(bs_sample_forces m)
+{
+    return m == BS_SAMPLE_SOLVE ? "solve" : "interpolate";
+}
+
+bs_status bs_sample_forces_parse(const char *name, bs_sample_forces *m)
+{
+    if (!strcasecmp(name, "interpolate"))
+        *m = BS_SAMPLE_INTERPOLATE;
+    else if (!strcasecmp(name, "solve"))
+        *m = BS_SAMPLE_SOLVE;
+    else
+        return BS_EINVAL;
+    return BS_OK;
+}
+
 const char *bs_event_name(bs_event_kind k)
 {
     switch (k) {
@@ -91,6 +107,7 @@ bs_run_def bs_run_def_default(void)
      * simulated time. About 50 s of work with the belt tyre (rkck), 4 s with
      * rk4 (bench/: 25 and 2 microseconds a step). */
     d.max_steps = 2000000;
+    d.sample_forces = BS_SAMPLE_INTERPOLATE;
     return d;
 }
 
@@ -125,6 +142,8 @@ bs_status bs_run_def_validate(const bs_run_def *d, bs_error *err)
         return bs_error_set(err, BS_EINVAL, "run.rel_tol must be < 0.1 (got %g)", d->rel_tol);
     if ((unsigned)d->method > BS_METHOD_RK4)
         return bs_error_set(err, BS_EINVAL, "run.method is not a known method");
+    if ((unsigned)d->sample_forces > BS_SAMPLE_SOLVE)
+        return bs_error_set(err, BS_EINVAL, "run.sample_forces is not interpolate or solve");
     if (d->sample_rate > BS_RUN_MAX_SAMPLE_RATE)
         return bs_error_set(err, BS_EINVAL,
                             "run.sample_rate must be <= %g Hz (got %g): a time series holds "
@@ -256,10 +275,35 @@ struct bs_sim {
     double omega_max;    /* rad/s, the fastest mode (bs_vehicle_omega_max with the tyre) */
     char omega_what[200];
     bs_tire_result tr;   /* tyre result of the last evaluation */
+    double tr_x, tr_z;   /* m, the state's x and dz_f at which tr was solved */
+    double kt;           /* N/m, the tyre's radial stiffness at the static load (interpolation) */
     double fs;           /* N, suspension force of the last evaluation */
 };
 
-/* Accelerations at state y; the tyre result lands in s->tr. */
+/* The suspension force (N) at state y. */
+static double suspension_force(const bs_sim *s, const double y[])
+{
+    return bs_vehicle_suspension_force(&s->veh, y[SZF] - y[SZV], y[SVZF] - y[SVZV]);
+}
+
+/* Accelerations at state y with the tyre result s->tr. */
+static void accelerations(bs_sim *s, const double y[], double f[])
+{
+    const bs_vehicle_def *v = &s->veh;
+    double fs = suspension_force(s, y);
+    s->fs = fs;
+    f[SX] = y[SVX];
+    f[SVX] = s->run.speed_mode == BS_SPEED_COAST ? s->tr.fx / s->mtot : 0.0;
+    f[SZV] = y[SVZV];
+    f[SVZV] = (fs - v->body_mass * v->gravity) / v->body_mass;
+    f[SZF] = y[SVZF];
+    f[SVZF] = (s->tr.fz - fs - v->wheel_mass * v->gravity) / v->wheel_mass;
+    double sdot = y[SVZF] - y[SVZV];
+    f[SWT] = s->tr.fx * y[SVX] + s->tr.fz * y[SVZF];
+    f[SWD] = v->damping * sdot * sdot;
+}
+
+/* Accelerations at state y; the tyre is solved there (into s->tr). */
 static int eval(bs_sim *s, const double y[], double f[])
 {
     s->rhs_evals++;
@@ -276,18 +320,9 @@ static int eval(bs_sim *s, const double y[], double f[])
         s->st = st;
         return GSL_EBADFUNC;
     }
-    const bs_vehicle_def *v = &s->veh;
-    double fs = bs_vehicle_suspension_force(v, y[SZF] - y[SZV], y[SVZF] - y[SVZV]);
-    s->fs = fs;
-    f[SX] = y[SVX];
-    f[SVX] = s->run.speed_mode == BS_SPEED_COAST ? s->tr.fx / s->mtot : 0.0;
-    f[SZV] = y[SVZV];
-    f[SVZV] = (fs - v->body_mass * v->gravity) / v->body_mass;
-    f[SZF] = y[SVZF];
-    f[SVZF] = (s->tr.fz - fs - v->wheel_mass * v->gravity) / v->wheel_mass;
-    double sdot = y[SVZF] - y[SVZV];
-    f[SWT] = s->tr.fx * y[SVX] + s->tr.fz * y[SVZF];
-    f[SWD] = v->damping * sdot * sdot;
+    s->tr_x = y[SX];
+    s->tr_z = y[SZF];
+    accelerations(s, y, f);
     return GSL_SUCCESS;
 }
 
@@ -336,6 +371,7 @@ bs_sim *bs_sim_create(const bs_vehicle_def *vehicle, bs_tire_model_kind model,
     }
     {
         double kt = bs_tire_model_flat_stiffness(s->tm, s->rf - s->zf0);
+        s->kt = kt;
         s->omega_max = bs_vehicle_omega_max(vehicle, kt, s->omega_what, sizeof s->omega_what);
         if (bs_run_check_stiffness(run, s->omega_max, s->omega_what, err) != BS_OK) {
             bs_sim_free(s);
@@ -381,6 +417,14 @@ static bs_event_log event_log(bs_run_summary *sum)
 
 /* ------------------------------------------------------------ the run */
 
+/* The ground's vertical force on the hub that the wheel's motion implies:
+ * F_z = m_w (dv_f/dt + g) + F_s, with the state's derivative yd and its
+ * suspension force fs. */
+static double wheel_fz(const bs_sim *s, double fs, const double yd[])
+{
+    return s->veh.wheel_mass * (yd[SVZF] + s->veh.gravity) + fs;
+}
+
 typedef struct sampler {
     bs_sim *s;
     bs_series *ser;
@@ -390,19 +434,35 @@ typedef struct sampler {
     bs_event_log log;
     bs_event_tracker lift, rim, bump, rebound;
     double last_t;
+    bs_sample_step step; /* the step being sampled: its ends' tyre results */
+    const double *yd;    /* the interpolated state's derivative (inside a step) */
 } sampler;
 
 /* Records one sample at time t and state y. */
 static int sample(sampler *sp, double t, const double y[])
 {
     bs_sim *s = sp->s;
-    double f[NSTATE];
-    if (eval(s, y, f) != GSL_SUCCESS)
-        return 0;
+    double azb, axb, azw;
+    if (sp->step.interpolate) {
+        /* the accelerations as accelerations() gives them, the wheel's from the
+         * interpolant (the tyre force is derived from it) */
+        const bs_vehicle_def *v = &s->veh;
+        double fs = suspension_force(s, y);
+        bs_sample_step_tire(&sp->step, t, y[SZF], wheel_fz(s, fs, sp->yd), &s->tr);
+        azb = (fs - v->body_mass * v->gravity) / v->body_mass;
+        axb = s->run.speed_mode == BS_SPEED_COAST ? s->tr.fx / s->mtot : 0.0;
+        azw = sp->yd[SVZF];
+    } else {
+        double f[NSTATE];
+        if (eval(s, y, f) != GSL_SUCCESS)
+            return 0;
+        azb = f[SVZV];
+        axb = f[SVX];
+        azw = f[SVZF];
+    }
     const bs_tire_result *tr = &s->tr;
     double susp = y[SZF] - y[SZV];
     bs_run_summary *m = sp->sum;
-    double azb = f[SVZV], axb = f[SVX], azw = f[SVZF];
     if (sp->next == 0) {
         m->body_az_max_ms2 = m->body_az_min_ms2 = azb;
         m->body_ax_max_ms2 = m->body_ax_min_ms2 = axb;
@@ -460,8 +520,10 @@ static int sample(sampler *sp, double t, const double y[])
     return 1;
 }
 
-static int sample_cb(void *user, double t, const double y[])
+static int sample_cb(void *user, double t, const double y[], const double yd[])
 {
+    sampler *sp = user;
+    sp->yd = yd;
     return sample(user, t, y);
 }
 
@@ -518,7 +580,9 @@ bs_status bs_sim_run(bs_sim *s, double speed_ms, bs_series *series, bs_run_summa
     double x_clear = s->x_end + s->rf;  /* the tyre has left the profile */
     double t_end = run->max_time;
     int cleared = 0;
-    double ys[NSTATE];
+    double ys[NSTATE] = {0}, yds[SWT]; /* a sample's state (its energies unused) and derivative */
+    bs_sample_step_start(&sp.step, 0.0, &s->tr);
+    double fe[NSTATE];
     bs_integrator_reset(s->it);
     while (t < t_end) {
         double t0 = t;
@@ -534,7 +598,20 @@ bs_status bs_sim_run(bs_sim *s, double speed_ms, bs_series *series, bs_run_summa
                                      t, gsl_strerror(gs));
             goto fail;
         }
-        if (!bs_sample_hermite(NSTATE, sp.dt, &sp.next, t0, yp, fp, t, y, f, ys, sample_cb, &sp))
+        /* the stepper's last evaluation is at the new state (dydt_out); if
+         * it was not, solve there */
+        if (!(s->tr_x == y[SX] && s->tr_z == y[SZF]) && eval(s, y, fe) != GSL_SUCCESS)
+            goto fail;
+        bs_sample_step_next(&sp.step, run->sample_forces == BS_SAMPLE_INTERPOLATE,
+                            BS_SAMPLE_FZ_MIN * s->load, yp[SZF], t, y[SZF], &s->tr);
+        if (sp.step.interpolate) {
+            double ym[2 * SWT];
+            bs_hermite_mid(SWT, t - t0, yp, fp, y, f, ym, ym + SWT);
+            bs_sample_step_check(&sp.step, s->kt, ym[SZF],
+                                 wheel_fz(s, suspension_force(s, ym), ym + SWT),
+                                 BS_SAMPLE_FZ_TOL * s->load);
+        }
+        if (!bs_sample_hermite(SWT, sp.dt, &sp.next, t0, yp, fp, t, y, f, ys, yds, sample_cb, &sp))
             goto fail;
         if (!cleared && y[SX] > x_clear) {
             cleared = 1;

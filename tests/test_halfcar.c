@@ -156,12 +156,16 @@ static void test_static_equilibrium(void **state)
 /* With h = 0, a = b = L/2, I = M a b and identical axles at constant speed,
  * the half car is two quarter cars of body M/2: the front behaves as the
  * paper's quarter car, the rear likewise one wheelbase later. Agreement to
- * the integrators' tolerance (both at rel 1e-9, abs 1e-11). */
-static void test_decoupled_equivalence(void **state)
+ * the integrators' tolerance (both at rel 1e-9, abs 1e-11) with the tyre
+ * solved at every sample; with the samples on level road interpolated
+ * (run.sample_forces = interpolate, each model over its own steps) the
+ * sampled F_z agree to 0.1 N (measured: 0.02 N, 3e-6 of the load), the
+ * states as before. */
+static void decoupled_equivalence(bs_sample_forces mode, double tol_fz)
 {
-    (void)state;
     bs_profile *p = make_profile(BS_SHAPE_CIRCULAR, 0.9, 0.075);
     bs_run_def r = bs_run_def_default();
+    r.sample_forces = mode;
     r.speed_mode = BS_SPEED_CONSTANT;
     r.rel_tol = 1e-9;
     r.abs_tol = 1e-11;
@@ -207,8 +211,8 @@ static void test_decoupled_equivalence(void **state)
             drz = fmax(drz, fabs(rfz[i + lag] - qser.fz[i]));
     }
     /* peaks: the quarter car's F_z range is about 3.6 kN at 36 km/h */
-    assert_true(dfz < 1e-3);
-    assert_true(drz < 1e-3);
+    assert_true(dfz < tol_fz);
+    assert_true(drz < tol_fz);
     assert_true(dz < 1e-9);
     assert_true(dzw < 1e-8);
     assert_near(hsum.axle[0].tire_fz_max_n, qsum.tire_fz_max_n, 1e-3);
@@ -218,6 +222,13 @@ static void test_decoupled_equivalence(void **state)
     bs_channels_free(&ser);
     bs_half_sim_free(hs);
     bs_profile_free(p);
+}
+
+static void test_decoupled_equivalence(void **state)
+{
+    (void)state;
+    decoupled_equivalence(BS_SAMPLE_SOLVE, 1e-3);
+    decoupled_equivalence(BS_SAMPLE_INTERPOLATE, 0.1);
 }
 
 static int cmp_double(const void *a, const void *b)

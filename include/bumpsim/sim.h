@@ -42,6 +42,23 @@ bs_status bs_method_parse(const char *name, bs_method *m);
 const char *bs_speed_mode_name(bs_speed_mode m);   /* "coast", "constant" */
 bs_status bs_speed_mode_parse(const char *name, bs_speed_mode *m);
 
+/* How the tyre's force at an output sample is found (run.sample_forces). */
+typedef enum bs_sample_forces {
+    /* Interpolated inside the integrator step that holds the sample, from
+     * the tyre solves at the step's two ends (linear in time, corrected by
+     * the tyre's static radial stiffness for the hub's own motion), where
+     * both ends are in contact, clear of the rim and carry more than a tenth
+     * of the static load; solved elsewhere. The body's and occupants'
+     * accelerations are computed from the sampled state as always.
+     * docs/simulation.md "Output samples" gives what it moves (< 0.1 % on
+     * every peak and comfort value; tests/test_sample_forces.c). */
+    BS_SAMPLE_INTERPOLATE = 0,
+    BS_SAMPLE_SOLVE /* the tyre solved at every sample (about 40 % more work) */
+} bs_sample_forces;
+
+const char *bs_sample_forces_name(bs_sample_forces m);
+bs_status bs_sample_forces_parse(const char *name, bs_sample_forces *m);
+
 typedef struct bs_run_def {
     bs_speed_mode speed_mode; /* default coast */
     bs_method method;         /* default rkck */
@@ -56,6 +73,7 @@ typedef struct bs_run_def {
     double stop_speed;        /* m/s, coasting below this before clearing = stopped. Default 0.01 */
     int max_steps;            /* integrator steps one crossing may take (the work budget;
                                  failed adaptive steps count). Default 2000000 */
+    bs_sample_forces sample_forces; /* the tyre's force at the output samples. Default interpolate */
 } bs_run_def;
 
 /* Hz, the highest run.sample_rate (a time series holds ~100 bytes a sample). */
