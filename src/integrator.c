@@ -278,21 +278,6 @@ double bs_event_close(const bs_event_log *log, bs_event_tracker *tk, double t)
     return d;
 }
 
-int bs_event_track(const bs_event_log *log, bs_event_tracker *tk, bs_event_kind k, int site,
-                   int cond, double t, double x, double *total)
-{
-    if (cond && !tk->on) {
-        bs_event_begin(log, tk, k, site, t, x);
-        return 1;
-    }
-    if (!cond && tk->on) {
-        double d = bs_event_close(log, tk, t);
-        if (total)
-            *total += d;
-    }
-    return 0;
-}
-
 long bs_integrator_attempts(const bs_integrator *it)
 {
     long steps, failed;

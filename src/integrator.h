@@ -137,8 +137,21 @@ void bs_event_begin(const bs_event_log *log, bs_event_tracker *tk, bs_event_kind
 /* Closes it at t; returns its duration (s). */
 double bs_event_close(const bs_event_log *log, bs_event_tracker *tk, double t);
 /* Opens or closes on cond; adds a closed event's duration to *total (if
- * not NULL); returns 1 when an event opens. */
-int bs_event_track(const bs_event_log *log, bs_event_tracker *tk, bs_event_kind k, int site,
-                   int cond, double t, double x, double *total);
+ * not NULL); returns 1 when an event opens. Inline: every output sample
+ * tracks several events, and most of the time nothing changes. */
+static inline int bs_event_track(const bs_event_log *log, bs_event_tracker *tk, bs_event_kind k,
+                                 int site, int cond, double t, double x, double *total)
+{
+    if (cond && !tk->on) {
+        bs_event_begin(log, tk, k, site, t, x);
+        return 1;
+    }
+    if (!cond && tk->on) {
+        double d = bs_event_close(log, tk, t);
+        if (total)
+            *total += d;
+    }
+    return 0;
+}
 
 #endif
