@@ -76,12 +76,13 @@ static char *dat_room(dat_buf *w)
     return w->b + w->n;
 }
 
-static void dat_num(dat_buf *w, double v, int last)
+/* A line of n <= 65 numbers, separated by spaces and followed by end (the
+ * first numbers of a line when end is ' '), each as num() writes it. */
+static void dat_row(dat_buf *w, const double *v, size_t n, char end)
 {
-    char *p = dat_room(w);
-    int len = bs_format_number(p, v);
-    p[len] = last ? '\n' : ' ';
-    w->n += (size_t)len + 1;
+    if (w->n + 32 * n + 1 > sizeof w->b)
+        dat_flush(w);
+    w->n += bs_format_row(w->b + w->n, v, n, ' ', end);
 }
 
 /* An integer (a count or a flag) and a newline, as fprintf("%d\n"). */
@@ -374,13 +375,9 @@ static bs_status write_series_dat(const bs_figure_set *set, const bs_study *st, 
         dat_buf w;
         dat_begin(&w, fp);
         for (size_t k = 0; k < s->n; k++) {
-            dat_num(&w, s->x[k], 0);
-            dat_num(&w, s->t[k], 0);
-            dat_num(&w, s->azb[k], 0);
-            dat_num(&w, s->axb[k], 0);
-            dat_num(&w, s->fx[k] * 1e-3, 0);
-            dat_num(&w, s->fz[k] * 1e-3, 0);
-            dat_num(&w, s->azw[k], 1);
+            double row[7] = {s->x[k], s->t[k], s->azb[k], s->axb[k], s->fx[k] * 1e-3,
+                             s->fz[k] * 1e-3, s->azw[k]};
+            dat_row(&w, row, 7, '\n');
         }
         dat_flush(&w);
     }
@@ -550,10 +547,15 @@ static bs_status write_half_dat(const bs_figure_set *set, const bs_study *st, co
             col[k] = bs_channels_find(c, cols[k]);
         dat_buf w;
         dat_begin(&w, fp);
+        size_t nc = ncols < 64 ? ncols : 64;
+        /* the line ends after the last column (never, past 64 columns) */
+        char end = nc == ncols ? '\n' : ' ';
         for (size_t r = 0; x && r < c->n; r++) {
-            dat_num(&w, x[r], ncols == 0);
-            for (size_t k = 0; k < ncols && k < 64; k++)
-                dat_num(&w, col[k] ? col[k][r] * scale[k] : NAN, k + 1 == ncols);
+            double row[65];
+            row[0] = x[r];
+            for (size_t k = 0; k < nc; k++)
+                row[1 + k] = col[k] ? col[k][r] * scale[k] : NAN;
+            dat_row(&w, row, 1 + nc, end);
         }
         dat_flush(&w);
     }
@@ -877,10 +879,8 @@ static bs_status traverse_block(FILE *fp, bs_tire *t, const bs_profile *p, doubl
             dat_flush(&w);
             return bs_error_set(e, BS_ENUMERIC, "%s, x = %.4g m: non-finite force", label, x);
         }
-        dat_num(&w, x, 0);
-        dat_num(&w, r.fx * 1e-3, 0);
-        dat_num(&w, r.fz * 1e-3, 0);
-        dat_num(&w, bs_profile_height(p, x) * 1e3, 0);
+        double row[4] = {x, r.fx * 1e-3, r.fz * 1e-3, bs_profile_height(p, x) * 1e3};
+        dat_row(&w, row, 4, ' ');
         dat_int(&w, r.contact_nodes);
     }
     dat_flush(&w);

@@ -21,117 +21,152 @@
 
 /* ------------------------------------------------------------ numbers */
 
-/* 10^k for -320 < k < 320 as a product of two table values (one rounding):
- * P16[k mod 16] * P256[k div 16]. */
-static const double P16[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7,
-                             1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
-static const double P256[] = {1e-320, 1e-304, 1e-288, 1e-272, 1e-256, 1e-240, 1e-224, 1e-208,
-                              1e-192, 1e-176, 1e-160, 1e-144, 1e-128, 1e-112, 1e-96,  1e-80,
-                              1e-64,  1e-48,  1e-32,  1e-16,  1e0,    1e16,   1e32,   1e48,
-                              1e64,   1e80,   1e96,   1e112,  1e128,  1e144,  1e160,  1e176,
-                              1e192,  1e208,  1e224,  1e240,  1e256,  1e272,  1e288,  1e304};
+/* 5^k << t_k for 0 <= k <= 27, t_k the shift that sets bit 63 (5^27 <
+ * 2^63, so every entry is 5^k exactly), and POW5_SH[k] = t_k - k. Generated
+ * with Python: p = 5**k; t = 63 - (p.bit_length() - 1); (p << t, t - k). */
+static const uint64_t POW5N[28] = {
+    0x8000000000000000u, 0xa000000000000000u, 0xc800000000000000u, 0xfa00000000000000u,
+    0x9c40000000000000u, 0xc350000000000000u, 0xf424000000000000u, 0x9896800000000000u,
+    0xbebc200000000000u, 0xee6b280000000000u, 0x9502f90000000000u, 0xba43b74000000000u,
+    0xe8d4a51000000000u, 0x9184e72a00000000u, 0xb5e620f480000000u, 0xe35fa931a0000000u,
+    0x8e1bc9bf04000000u, 0xb1a2bc2ec5000000u, 0xde0b6b3a76400000u, 0x8ac7230489e80000u,
+    0xad78ebc5ac620000u, 0xd8d726b7177a8000u, 0x878678326eac9000u, 0xa968163f0a57b400u,
+    0xd3c21bcecceda100u, 0x84595161401484a0u, 0xa56fa5b99019a5c8u, 0xcecb8f27f4200f3au};
+static const signed char POW5_SH[28] = {63, 60, 57, 54, 50, 47, 44, 40, 37, 34,
+                                        30, 27, 24, 20, 17, 14, 10, 7,  4,  0,
+                                        -3, -6, -10, -13, -16, -20, -23, -26};
 
-static double pow10i(int k)
-{
-    unsigned u = (unsigned)(k + 320);
-    return P256[u / 16] * P16[u % 16];
-}
-
-/* "00" "01" ... "99": two digits a lookup. */
+/* "00" "01" ... "99": two digits a lookup (the exponent). */
 static const char DIGITS2[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
                                  "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
                                  "8081828384858687888990919293949596979899";
 
-/* The four digits of v < 10000 at p. */
-static inline void put4(char *p, uint32_t v)
+/* "0000" "0001" ... "9999": four digits a lookup (40 kB), built by the
+ * preprocessor from adjacent string literals. */
+#define D4_1(a) a "0" a "1" a "2" a "3" a "4" a "5" a "6" a "7" a "8" a "9"
+#define D4_2(a) D4_1(a "0") D4_1(a "1") D4_1(a "2") D4_1(a "3") D4_1(a "4") \
+                D4_1(a "5") D4_1(a "6") D4_1(a "7") D4_1(a "8") D4_1(a "9")
+#define D4_3(a) D4_2(a "0") D4_2(a "1") D4_2(a "2") D4_2(a "3") D4_2(a "4") \
+                D4_2(a "5") D4_2(a "6") D4_2(a "7") D4_2(a "8") D4_2(a "9")
+static const char DIGITS4[40001] = D4_3("0") D4_3("1") D4_3("2") D4_3("3") D4_3("4")
+                                   D4_3("5") D4_3("6") D4_3("7") D4_3("8") D4_3("9");
+#undef D4_1
+#undef D4_2
+#undef D4_3
+
+/* The eight decimal digits of v < 10^8 as characters, the most significant
+ * in the lowest byte: two lookups of four. */
+static inline uint64_t digits8(uint32_t v)
 {
-    uint32_t hi = v / 100, lo = v - 100 * hi;
-    memcpy(p, DIGITS2 + 2 * hi, 2);
-    memcpy(p + 2, DIGITS2 + 2 * lo, 2);
+    uint32_t hi = v / 10000, lo = v - 10000 * hi;
+    uint32_t a, b;
+    memcpy(&a, DIGITS4 + 4 * hi, 4);
+    memcpy(&b, DIGITS4 + 4 * lo, 4);
+    return a | (uint64_t)b << 32;
 }
 
-/* Writes v with 9 significant digits, as %.9g; see output.h. The digits are
- * m = round(a 10^(8-e)), 1e8 <= m < 1e9, computed exactly as before (one
- * product of table powers, rounded half away from zero), so the text is the
- * same; only the steps around it are cheaper: the binary exponent read from
- * the bits, the decimal one by an integer product (floor(k log10 2) =
- * (k 78913) >> 18 for |k| < 1100, checked in tests/test_output.c), digits
- * two at a time, fixed-size copies. */
+/* Writes v with 9 significant digits, exactly as %.9g (see output.h), at p
+ * (32 chars of room; no terminating NUL) and returns the end. For
+ * 2^-63 <= |v| < 2^30 the digits are m = round(|v| 10^(8-e)) to nearest,
+ * ties to even, on the exact value, as glibc's printf rounds: |v| = M 2^E
+ * with M the 53-bit mantissa, 10^k = 5^k 2^k, and 5^k (k <= 27) is exact in
+ * 64 bits, so the 117-bit product M 5^k holds the value exactly; its top
+ * word, shifted to a fixed binary point (bit 26), gives the integer part,
+ * the bits below it and the low word the exact fraction.
+ * The decimal exponent e comes from the binary one (floor(j log10 2) =
+ * (j 78913) >> 18 for |j| < 1100, checked in tests/test_output.c) and is one
+ * more when the integer part reaches 10^9. Other magnitudes, NaN and
+ * infinities go to snprintf. Inlined into the row writers, which keep its
+ * constants in registers across a row. */
+static inline __attribute__((always_inline)) char *put9(char *p, double v)
+{
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    uint64_t ab = bits & 0x7FFFFFFFFFFFFFFFu;
+    if (ab == 0) {
+        *p = '0';
+        return p + 1;
+    }
+    int be = (int)(ab >> 52); /* biased exponent: |v| in [2^(be-1023), 2^(be-1022)) */
+    int e = ((be - 1023) * 78913) >> 18; /* floor((be - 1023) log10 2): e or e - 1 */
+    int k = 8 - e;
+    if ((unsigned)k > 27) /* outside 2^-63 <= |v| < 2^30, or NaN, or infinite */
+        return p + snprintf(p, 32, "%.9g", v);
+    uint64_t mant = (ab & 0x000FFFFFFFFFFFFFu) | 0x0010000000000000u;
+    /* |v| 10^k = (hi 2^64 + lo) 2^-(64 + r) with hi:lo = mant 5^k 2^t_k and
+     * r = 1011 - be + t_k - k (18 <= r <= 26); w = hi << (26 - r) puts the
+     * binary point at bit 26: |v| 10^k = (w + lo 2^-(64 - 26 + r)) 2^-26 */
+    unsigned __int128 prod = (unsigned __int128)mant * POW5N[k];
+    uint64_t w = (uint64_t)(prod >> 64) << (be - 985 - POW5_SH[k]);
+    if (w >= (uint64_t)1000000000 << 26) { /* |v| 10^k >= 10^9: e one more */
+        if (k == 0) /* 10^9 <= |v| < 2^30 */
+            return p + snprintf(p, 32, "%.9g", v);
+        k--;
+        e++;
+        prod = (unsigned __int128)mant * POW5N[k];
+        w = (uint64_t)(prod >> 64) << (be - 985 - POW5_SH[k]);
+    }
+    /* rounded half up, then a tie (the fraction exactly one half: the bits
+     * of w below the point 10...0 and lo zero) back to the even one */
+    uint32_t m = (uint32_t)((w + ((uint64_t)1 << 25)) >> 26);
+    if ((w & (((uint64_t)1 << 26) - 1)) == (uint64_t)1 << 25 && (uint64_t)prod == 0)
+        m &= ~1u;
+    if (m == 1000000000u) { /* 999999999.5 and up: the next power of ten */
+        m = 100000000u;
+        e++;
+    }
+    uint32_t d0 = m / 100000000u;
+    uint64_t dw = digits8(m - 100000000u * d0);
+    /* significant digits: 9 less the trailing zeros (the high '0' bytes) */
+    uint64_t z = dw ^ 0x3030303030303030u;
+    int nd = z ? 2 + ((63 ^ __builtin_clzll(z)) >> 3) : 1;
+    char c0 = (char)('0' + d0);
+    *p = '-';
+    p += bits >> 63;
+    if ((unsigned)e < 9) { /* 1 <= |v| < 10^9: e + 1 digits before the point */
+        p[0] = c0;
+        memcpy(p + 1, &dw, 8);
+        if (nd > e + 1) { /* then e <= 7: the digits after the point */
+            p[e + 1] = '.';
+            uint64_t frac = dw >> (8 * e);
+            memcpy(p + e + 2, &frac, 8);
+            return p + nd + 1;
+        }
+        return p + e + 1;
+    }
+    if (e < 0 && e >= -4) { /* "0." and -e - 1 zeros, then the digits */
+        memcpy(p, "0.000", 5);
+        p += 1 - e;
+        *p = c0;
+        memcpy(p + 1, &dw, 8);
+        return p + nd;
+    }
+    /* -19 <= e <= -5 or e = 9 */
+    p[0] = c0;
+    p[1] = '.';
+    memcpy(p + 2, &dw, 8);
+    p += nd > 1 ? nd + 1 : 1;
+    p[0] = 'e';
+    p[1] = e < 0 ? '-' : '+';
+    memcpy(p + 2, DIGITS2 + 2 * (e < 0 ? -e : e), 2);
+    return p + 4;
+}
+
 int bs_format_number(char *buf, double v)
 {
-    if (v == 0.0) {
-        buf[0] = '0';
-        buf[1] = '\0';
-        return 1;
-    }
-    double a = fabs(v);
-    if (!(a >= 1e-290 && a <= 1e290)) /* also NaN and infinities */
-        return snprintf(buf, 32, "%.9g", v);
-    uint64_t bits;
-    memcpy(&bits, &a, sizeof bits);
-    int e2 = (int)(bits >> 52) - 1022; /* frexp's exponent: a = f 2^e2, 0.5 <= f < 1 */
-    int e = ((e2 - 1) * 78913) >> 18;  /* floor((e2 - 1) log10 2) */
-    int64_t m = 0;
-    for (int tries = 0; tries < 3; tries++) {
-        double x = a * pow10i(8 - e);
-        /* llround for 0 <= x < 2^52: x + 0.5 is exact there */
-        m = (int64_t)(x + 0.5);
-        if (m >= 1000000000)
-            e++;
-        else if (m < 100000000)
-            e--;
-        else
-            break;
-    }
-    if (m < 100000000 || m >= 1000000000)
-        return snprintf(buf, 32, "%.9g", v);
+    char *end = put9(buf, v);
+    *end = '\0';
+    return (int)(end - buf);
+}
+
+size_t bs_format_row(char *buf, const double *v, size_t n, char sep, char end)
+{
     char *p = buf;
-    if (v < 0)
-        *p++ = '-';
-    char dig[24]; /* the 9 digits, then zeros for the fixed-size copies */
-    {
-        uint32_t mm = (uint32_t)m;
-        uint32_t d0 = mm / 100000000, r = mm - 100000000 * d0;
-        uint32_t a4 = r / 10000, b4 = r - 10000 * a4;
-        dig[0] = (char)('0' + d0);
-        put4(dig + 1, a4);
-        put4(dig + 5, b4);
-        memset(dig + 9, '0', sizeof dig - 9);
+    for (size_t i = 0; i < n; i++) {
+        p = put9(p, v[i]);
+        *p++ = i + 1 < n ? sep : end;
     }
-    int nd = 9; /* significant digits left after stripping trailing zeros */
-    while (nd > 1 && dig[nd - 1] == '0')
-        nd--;
-    if (e >= 0 && e < 9) {
-        int ip = e + 1; /* digits before the point, 1..9 */
-        memcpy(p, dig, 9);
-        if (nd > ip) {
-            p[ip] = '.';
-            memcpy(p + ip + 1, dig + ip, 8); /* the nd - ip digits after the point */
-            p += nd + 1;
-        } else {
-            p += ip;
-        }
-    } else if (e < 0 && e >= -4) {
-        memcpy(p, "0.0000", 6); /* "0." and -e - 1 zeros */
-        memcpy(p + 1 - e, dig, 9);
-        p += 1 - e + nd;
-    } else {
-        *p++ = dig[0];
-        if (nd > 1) {
-            *p++ = '.';
-            memcpy(p, dig + 1, 8);
-            p += nd - 1;
-        }
-        *p++ = 'e';
-        *p++ = e < 0 ? '-' : '+';
-        int ae = e < 0 ? -e : e;
-        if (ae >= 100)
-            *p++ = (char)('0' + ae / 100);
-        *p++ = (char)('0' + (ae / 10) % 10);
-        *p++ = (char)('0' + ae % 10);
-    }
-    *p = '\0';
-    return (int)(p - buf);
+    return (size_t)(p - buf);
 }
 
 /* Writes the integer v at p (as %d); returns the length. */
@@ -264,9 +299,9 @@ static bs_status write_text(const char *path, const char *text, bs_error *err)
 }
 
 /* Appends a number and a separator to a line buffer. */
-static char *put_num(char *p, double v, char sep)
+static inline char *put_num(char *p, double v, char sep)
 {
-    p += bs_format_number(p, v);
+    p = put9(p, v);
     *p++ = sep;
     return p;
 }
@@ -287,11 +322,11 @@ static char *put_num_cached(char *p, double v, char sep, num_cache *c)
         memcpy(p, c->text, sizeof c->text);
         p += c->len;
     } else {
-        int len = bs_format_number(p, v);
+        char *end = put9(p, v);
         memcpy(c->text, p, sizeof c->text);
         c->bits = bits;
-        c->len = len;
-        p += len;
+        c->len = (int)(end - p);
+        p = end;
     }
     *p++ = sep;
     return p;

@@ -17,38 +17,173 @@
 #include "bumpsim/scenario.h"
 #include "bumpsim/study.h"
 
-/* The fast number formatter agrees with printf's %.9g: exactly on chosen
- * values, and on all but a rare last-digit tie among 10^6 random values of
- * every magnitude; a differing one still reads back within half a unit of
- * the ninth digit. */
+/* bs_format_number(v) against printf's "%.9g" (glibc: correctly rounded
+ * from the exact binary value, ties to even), with the one documented
+ * difference: -0 is written "0". Returns 1 when they agree; checks the
+ * length returned. */
+static int same_as_printf(double v)
+{
+    char a[64], b[64];
+    memset(a, 'x', sizeof a);
+    int n = bs_format_number(a, v);
+    snprintf(b, sizeof b, "%.9g", v);
+    if (v == 0)
+        strcpy(b, "0");
+    if (n != (int)strlen(a) || strcmp(a, b) != 0) {
+        print_error("%a: bs_format_number \"%s\" (%d), %%.9g \"%s\"\n", v, a, n, b);
+        return 0;
+    }
+    return 1;
+}
+
+static uint64_t xorshift64(uint64_t *x)
+{
+    *x ^= *x << 13;
+    *x ^= *x >> 7;
+    *x ^= *x << 17;
+    return *x;
+}
+
+/* Chosen values: the three layouts and their borders (1e-4 fixed, below it
+ * an exponent; 9 integer digits fixed, 10 an exponent), the carries to the
+ * next power of ten (999999999.5 and 9.999999995e-5 round up, a little less
+ * does not), the edges of the exact path (2^-63 and 2^30 and their
+ * neighbours), exact ties at the ninth digit (rounded to even by printf:
+ * 2^-14 = 6.103515625e-05 down to ...562, 12345678.25, 617283943.5,
+ * 1234567885; and near ties that are not: 1.0000000005), subnormals, the
+ * extremes,
+ * signed zeros, NaN and infinities. */
 static void test_format_number(void **state)
 {
     (void)state;
-    const double vals[] = {1e-4, 9.99999999e-5, 1e9, 999999999.4, 1.5, 0.1, 100, 123456789,
-                           1234567890, 1e-23, -2.5e-13, 7651.8, 0.0369188179, 5e-324,
-                           1e300, -1e-300, 0.30000000000000004, 1, -1, 10, 2.5e-5, 3e8};
-    char a[64], b[64];
+    const double vals[] = {
+        1e-4, 9.99999999e-5, 9.999999995e-5, 9.9999999949e-5, 1e9, 999999999.4, 999999999.5,
+        999999999.49999994, 999999999, 1e8, 99999999.95, 99999999.949999988, 1.5, 0.1, 100,
+        123456789, 1234567890, 1234567885, 1234567895, 617283942.5, 617283943.5, 12345678.25,
+        12345678.75, 0.001220703125, 6.103515625e-05, 3.0517578125e-05, 1.52587890625e-05,
+        7.62939453125e-06, 1.0000000005, 1.0000000015, 2.5000000005, 1e-23, -2.5e-13, 7651.8,
+        0.0369188179, 5e-324, 2.2250738585072009e-308, 2.2250738585072014e-308, 1e300,
+        -1e-300, 1.7976931348623157e308, 0.30000000000000004, 1, -1, 10, 2.5e-5, 3e8,
+        0x1p-63, 0x1.fffffffffffffp-64, 0x1.0000000000001p-63, 0x1p30, 0x1.fffffffffffffp29,
+        1e-19, 1.08420217e-19, 1e-20, 1073741823.5, 536870912, 0x1.fffffffffffffp-1, 0.0,
+        -0.0, NAN, -NAN, INFINITY, -INFINITY};
     for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++) {
-        bs_format_number(a, vals[i]);
-        snprintf(b, sizeof b, "%.9g", vals[i]);
-        assert_string_equal(a, b);
+        assert_true(same_as_printf(vals[i]));
+        assert_true(same_as_printf(-vals[i]));
     }
+    char a[64];
     bs_format_number(a, -0.0);
     assert_string_equal(a, "0");
-    srand(12345);
-    long differ = 0;
+    /* the ties above are ties: printf rounds them to even, so a formatter
+     * rounding half away from zero (as this one did before) fails here */
+    bs_format_number(a, 6.103515625e-05);
+    assert_string_equal(a, "6.10351562e-05");
+    bs_format_number(a, 1234567885);
+    assert_string_equal(a, "1.23456788e+09");
+    bs_format_number(a, 617283943.5);
+    assert_string_equal(a, "617283944");
+    bs_format_number(a, 12345678.25);
+    assert_string_equal(a, "12345678.2");
+}
+
+/* Random doubles: 10^6 from random bit patterns (every exponent, subnormals,
+ * NaNs and infinities included), 10^6 uniform in the exact path's binades
+ * 2^-63 .. 2^30 (where the text is computed, not delegated), 10^6 of the
+ * form printf used to write numbers in the series (a decimal of 1 to 12
+ * significant digits times a power of ten), and 126 000 exact ties at the ninth
+ * digit of every decimal magnitude the exact path can hold (dyadic numbers
+ * with 10 significant digits, the tenth a 5) and their neighbours: the text
+ * is %.9g's every time, and reads back within half a unit of the ninth
+ * digit. */
+static void test_format_number_random(void **state)
+{
+    (void)state;
+    uint64_t x = 0x9E3779B97F4A7C15u;
     for (long i = 0; i < 1000000; i++) {
-        double v = (rand() / (double)RAND_MAX - 0.5) * pow(10, rand() % 80 - 40);
-        int n = bs_format_number(a, v);
-        assert_int_equal(n, (int)strlen(a));
-        snprintf(b, sizeof b, "%.9g", v);
-        if (strcmp(a, b) != 0) {
-            differ++;
-            double back = strtod(a, NULL);
-            assert_true(fabs(back - v) <= 0.5000001e-8 * fabs(v) * 10);
+        uint64_t b = xorshift64(&x);
+        double v;
+        memcpy(&v, &b, sizeof v);
+        assert_true(same_as_printf(v));
+    }
+    for (long i = 0; i < 1000000; i++) {
+        uint64_t b = xorshift64(&x);
+        int be = 960 + (int)((b >> 52) % 93); /* 2^-63 .. 2^30 */
+        b = (b & 0x800FFFFFFFFFFFFFu) | ((uint64_t)be << 52);
+        double v;
+        memcpy(&v, &b, sizeof v);
+        assert_true(same_as_printf(v));
+        char a[64];
+        bs_format_number(a, v);
+        double unit = pow(10, floor(log10(fabs(v))) - 8);
+        assert_true(fabs(strtod(a, NULL) - v) <= 0.5000001 * unit);
+    }
+    for (long i = 0; i < 1000000; i++) {
+        uint64_t b = xorshift64(&x);
+        int digits = 1 + (int)(b % 12);
+        double mant = (double)((b >> 8) % (uint64_t)pow(10, digits));
+        double v = mant * pow(10, (int)((b >> 50) % 50) - 30 - digits);
+        assert_true(same_as_printf(v));
+    }
+    /* ties: v = (10 q + 5) 10^j with q of nine digits. For j < 0, 10 q + 5 =
+     * 5 o (o = 2 q + 1 odd) and 10^j = 2^j 5^j, so v = o 5^(j+1) 2^j is a
+     * double when 5^(-j-1) divides o: v = (2 t + 1) 2^j with o = (2 t + 1)
+     * 5^(-j-1) (possible for -14 <= j <= -1, decimal exponents -5 .. 8).
+     * For j >= 0 they are integers. */
+    long ties = 0;
+    for (int j = -14; j <= 3; j++) {
+        uint64_t p5 = 1;
+        for (int i = 0; i < -j - 1; i++)
+            p5 *= 5;
+        uint64_t lo = (200000001 + p5 - 1) / p5, hi = 1999999999 / p5; /* 2 t + 1 in [lo, hi] */
+        for (int i = 0; i < 7000; i++) {
+            double v;
+            if (j < 0) {
+                uint64_t odd = lo + xorshift64(&x) % (hi - lo + 1);
+                odd |= 1;
+                if (odd > hi)
+                    odd -= 2;
+                v = ldexp((double)odd, j);
+            } else {
+                uint64_t q = 100000000 + xorshift64(&x) % 900000000;
+                v = (double)(10 * q + 5) * pow(10, j);
+            }
+            ties++;
+            assert_true(same_as_printf(v));
+            assert_true(same_as_printf(nextafter(v, 0)));
+            assert_true(same_as_printf(nextafter(v, INFINITY)));
         }
     }
-    assert_true(differ <= 10);
+    assert_true(ties == 18 * 7000);
+}
+
+/* Every binary exponent, at a power of two, at its neighbours and inside
+ * its octave: %.9g's text (the decimal exponent comes from the binary one,
+ * so each needs to be right, and the bounds 78913 >> 18 relies on). */
+static void test_format_number_every_exponent(void **state)
+{
+    (void)state;
+    int tested = 0;
+    for (int e2 = -1074; e2 <= 1023; e2++) {
+        double p2 = ldexp(1.0, e2);
+        double vs[] = {p2, nextafter(p2, 0), nextafter(p2, INFINITY), -p2, p2 * 1.7};
+        for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++) {
+            tested++;
+            assert_true(same_as_printf(vs[i]));
+        }
+    }
+    assert_true(tested > 10000);
+    /* floor(j log10 2) as (j 78913) >> 18 over the exponents it is used for */
+    for (int j = -1100; j <= 1100; j++)
+        assert_int_equal((j * 78913) >> 18, (int)floor(j * log10(2.0)));
+    /* every power of ten the exact path can meet, and its neighbours */
+    for (int d = -20; d <= 10; d++) {
+        char s[16];
+        snprintf(s, sizeof s, "1e%d", d);
+        double p10 = strtod(s, NULL);
+        assert_true(same_as_printf(p10));
+        assert_true(same_as_printf(nextafter(p10, 0)));
+        assert_true(same_as_printf(nextafter(p10, INFINITY)));
+    }
 }
 
 static char *slurp(const char *path)
@@ -64,77 +199,6 @@ static char *slurp(const char *path)
     s[got] = '\0';
     fclose(fp);
     return s;
-}
-
-/* Reads back like %.9g: over 10^6 doubles drawn from random bit patterns
- * (every magnitude the fast path takes, 1e-290..1e290, both signs), the
- * text is %.9g's, or (a last-digit rounding tie) a number within half a
- * unit of the ninth digit of the value; strtod of the text and of %.9g's
- * agree but in those ties. And the text is a valid number throughout. */
-static void test_format_number_round_trip(void **state)
-{
-    (void)state;
-    char a[64], b[64];
-    uint64_t x = 0x9E3779B97F4A7C15u; /* xorshift64 */
-    long tested = 0, differ = 0;
-    while (tested < 1000000) {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        double v;
-        memcpy(&v, &x, sizeof v);
-        if (!(fabs(v) >= 1e-290 && fabs(v) <= 1e290))
-            continue;
-        tested++;
-        int n = bs_format_number(a, v);
-        assert_int_equal(n, (int)strlen(a));
-        snprintf(b, sizeof b, "%.9g", v);
-        char *end;
-        double back = strtod(a, &end);
-        assert_true(*end == '\0');
-        if (strcmp(a, b) != 0) {
-            differ++;
-            assert_true(fabs(back - v) <= 0.5000001e-8 * fabs(v) * 10);
-        } else {
-            assert_true(back == strtod(b, NULL));
-        }
-    }
-    assert_true(differ <= 10);
-}
-
-/* Every binary exponent of the fast path, at a power of two, at its
- * neighbours and inside its octave: %.9g's text (the decimal exponent comes
- * from the binary one, so each needs to be right), but for the rare last
- * digit at a rounding tie (2^-14 = 6.103515625e-05: printf rounds to even,
- * bs_format_number away from zero) or within a rounding of one: there the
- * texts have the same length, differ by one unit of the ninth digit, and
- * both are within half a unit of the value. */
-static void test_format_number_every_exponent(void **state)
-{
-    (void)state;
-    char a[64], b[64];
-    int tested = 0, differ = 0;
-    for (int e2 = -962; e2 <= 963; e2++) {
-        double p2 = ldexp(1.0, e2);
-        double vs[] = {p2, nextafter(p2, 0), nextafter(p2, INFINITY), -p2, p2 * 1.7};
-        for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++) {
-            if (!(fabs(vs[i]) >= 1e-290 && fabs(vs[i]) <= 1e290))
-                continue;
-            tested++;
-            bs_format_number(a, vs[i]);
-            snprintf(b, sizeof b, "%.9g", vs[i]);
-            if (strcmp(a, b) != 0) {
-                differ++;
-                double unit = pow(10, floor(log10(fabs(vs[i]))) - 8);
-                double da = strtod(a, NULL), db = strtod(b, NULL);
-                assert_int_equal(strlen(a), strlen(b));
-                assert_true(fabs(da - db) <= 1.0000001 * unit);
-                assert_true(fabs(da - vs[i]) <= 0.5000001 * unit);
-            }
-        }
-    }
-    assert_true(tested > 9000);
-    assert_true(differ <= 20);
 }
 
 /* The series CSV: every number as bs_format_number writes it, the contact
@@ -327,7 +391,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_format_number),
-        cmocka_unit_test(test_format_number_round_trip),
+        cmocka_unit_test(test_format_number_random),
         cmocka_unit_test(test_format_number_every_exponent),
         cmocka_unit_test(test_series_csv_text),
         cmocka_unit_test(test_study_files),

@@ -17,10 +17,16 @@
 extern "C" {
 #endif
 
-/* Writes v with 9 significant digits as %.9g would (fast path for the usual
- * range; the last digit may differ from printf's in rare rounding ties).
- * buf holds at least 32 chars; returns the length. "-0" is written "0". */
+/* Writes v with 9 significant digits exactly as printf's %.9g (glibc:
+ * correctly rounded from the binary value, ties to even), but "-0" is
+ * written "0". buf holds at least 32 chars; returns the length. */
 int bs_format_number(char *buf, double v);
+
+/* Writes the n numbers v[0..n) as bs_format_number does, each followed by
+ * sep but the last, which is followed by end (a data line: sep ' ', end
+ * '\n'). No terminating NUL; buf holds at least 32 n chars; returns the
+ * length. */
+size_t bs_format_row(char *buf, const double *v, size_t n, char sep, char end);
 
 /* Writes v as people write it: the shortest %.Ng (N = 1 .. 17) that reads
  * back as v, so 0.3 is "0.3", not "0.29999999999999999". For messages.
