@@ -343,8 +343,14 @@ static void series_window(const bs_study *st, double *xa, double *xb)
     for (size_t i = 0; i < st->n; i++) {
         const bs_series *s = &st->series[i];
         for (size_t k = 0; k < s->n; k++) {
-            lo = fmin(lo, s->x[k]);
-            hi = fmax(hi, s->x[k]);
+            /* fmin(lo, x) and fmax(hi, x) without a call a sample: the
+             * same result for lo, hi not NaN (x itself on ties, NaN x
+             * skipped) */
+            double x = s->x[k];
+            if (x <= lo)
+                lo = x;
+            if (x >= hi)
+                hi = x;
         }
     }
     double end = bs_profile_x_end(st->profile) + st->scenario.tire.free_radius + 2.5;
@@ -568,8 +574,10 @@ static void half_window(const bs_study *st, double *xa, double *xb)
     for (size_t i = 0; i < st->n; i++) {
         const double *x = bs_channels_find(&st->half_series[i], "x_m");
         for (size_t k = 0; x && k < st->half_series[i].n; k++) {
-            lo = fmin(lo, x[k]);
-            hi = fmax(hi, x[k]);
+            if (x[k] <= lo) /* fmin and fmax, as in series_window */
+                lo = x[k];
+            if (x[k] >= hi)
+                hi = x[k];
         }
     }
     double end = bs_profile_x_end(st->profile) + st->scenario.half.wheelbase + 2.5;

@@ -169,9 +169,19 @@ size_t bs_format_row(char *buf, const double *v, size_t n, char sep, char end)
     return (size_t)(p - buf);
 }
 
-/* Writes the integer v at p (as %d); returns the length. */
+/* Writes the integer v at p (as %d; 4 chars of room at least, 11 for any
+ * v); returns the length. */
 static int put_int(char *p, int v)
 {
+    if ((unsigned)v < 10000) { /* four digits from the table less the leading zeros */
+        unsigned u = (unsigned)v;
+        int len = 1 + (u >= 10) + (u >= 100) + (u >= 1000);
+        uint32_t d;
+        memcpy(&d, DIGITS4 + 4 * u, 4);
+        d >>= 8 * (4 - len);
+        memcpy(p, &d, 4);
+        return len;
+    }
     char tmp[12];
     unsigned u = v < 0 ? 0u - (unsigned)v : (unsigned)v;
     int n = 0;
