@@ -92,9 +92,11 @@ static inline __attribute__((always_inline)) char *put9(char *p, double v)
     int k = 8 - e;
     if ((unsigned)k > 27) /* outside 2^-63 <= |v| < 2^30, or NaN, or infinite */
         return p + snprintf(p, 32, "%.9g", v);
-    uint64_t mant = (ab & 0x000FFFFFFFFFFFFFu) | 0x0010000000000000u;
+    uint64_t mant = ab - ((uint64_t)(be - 1) << 52); /* the fraction with its hidden bit */
     /* |v| 10^k = (hi 2^64 + lo) 2^-(64 + r) with hi:lo = mant 5^k 2^t_k and
-     * r = 1011 - be + t_k - k (18 <= r <= 26); w = hi << (26 - r) puts the
+     * r = 1011 - be + t_k - k (18 <= r <= 26, also for k - 1 in the binades
+     * holding a power of ten, the only ones that take the second product
+     * below); w = hi << (26 - r) puts the
      * binary point at bit 26: |v| 10^k = (w + lo 2^-(64 - 26 + r)) 2^-26 */
     unsigned __int128 prod = (unsigned __int128)mant * POW5N[k];
     uint64_t w = (uint64_t)(prod >> 64) << (be - 985 - POW5_SH[k]);
