@@ -36,6 +36,25 @@ static const signed char POW5_SH[28] = {63, 60, 57, 54, 50, 47, 44, 40, 37, 34,
                                         30, 27, 24, 20, 17, 14, 10, 7,  4,  0,
                                         -3, -6, -10, -13, -16, -20, -23, -26};
 
+/* Per binary exponent of the exact path (biased exponents 960 .. 1052,
+ * 2^-63 <= |v| < 2^30): k = 8 - floor((be - 1023) log10 2), the power of
+ * ten to scale by first, and be - 985 - POW5_SH[k], the shift that puts
+ * the binary point of the product's top word at bit 26 (see put9).
+ * Generated with Python from the same formulas; tests/test_output.c checks
+ * the text in every binade. */
+static const unsigned char BINADE_K[93] = {
+    27, 27, 27, 27, 26, 26, 26, 25, 25, 25, 24, 24, 24, 24, 23, 23, 23, 22, 22, 22, 21, 21, 21, 21,
+    20, 20, 20, 19, 19, 19, 18, 18, 18, 18, 17, 17, 17, 16, 16, 16, 15, 15, 15, 15, 14, 14, 14, 13,
+    13, 13, 12, 12, 12, 12, 11, 11, 11, 10, 10, 10, 9, 9, 9, 8, 8, 8, 8, 7, 7, 7, 6, 6,
+    6, 5, 5, 5, 5, 4, 4, 4, 3, 3, 3, 2, 2, 2, 2, 1, 1, 1, 0, 0, 0
+};
+static const unsigned char BINADE_SHIFT[93] = {
+    1, 2, 3, 4, 2, 3, 4, 2, 3, 4, 1, 2, 3, 4, 2, 3, 4, 2, 3, 4, 1, 2, 3, 4,
+    2, 3, 4, 2, 3, 4, 1, 2, 3, 4, 2, 3, 4, 2, 3, 4, 1, 2, 3, 4, 2, 3, 4, 2,
+    3, 4, 1, 2, 3, 4, 2, 3, 4, 2, 3, 4, 1, 2, 3, 1, 2, 3, 4, 2, 3, 4, 1, 2,
+    3, 1, 2, 3, 4, 2, 3, 4, 1, 2, 3, 1, 2, 3, 4, 2, 3, 4, 2, 3, 4
+};
+
 /* "00" "01" ... "99": two digits a lookup (the exponent). */
 static const char DIGITS2[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
                                  "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
@@ -73,11 +92,10 @@ static inline uint64_t digits8(uint32_t v)
  * 64 bits, so the 117-bit product M 5^k holds the value exactly; its top
  * word, shifted to a fixed binary point (bit 26), gives the integer part,
  * the bits below it and the low word the exact fraction.
- * The decimal exponent e comes from the binary one (floor(j log10 2) =
- * (j 78913) >> 18 for |j| < 1100, checked in tests/test_output.c) and is one
- * more when the integer part reaches 10^9. Other magnitudes, NaN and
- * infinities go to snprintf. Inlined into the row writers, which keep its
- * constants in registers across a row. */
+ * The decimal exponent e comes from the binary one (floor(j log10 2), in
+ * BINADE_K) and is one more when the integer part reaches 10^9. Other
+ * magnitudes, NaN and infinities go to snprintf. Inlined into the row
+ * writers. */
 static inline __attribute__((always_inline)) char *put9(char *p, double v)
 {
     uint64_t bits;
@@ -88,10 +106,10 @@ static inline __attribute__((always_inline)) char *put9(char *p, double v)
         return p + 1;
     }
     int be = (int)(ab >> 52); /* biased exponent: |v| in [2^(be-1023), 2^(be-1022)) */
-    int e = ((be - 1023) * 78913) >> 18; /* floor((be - 1023) log10 2): e or e - 1 */
-    int k = 8 - e;
-    if ((unsigned)k > 27) /* outside 2^-63 <= |v| < 2^30, or NaN, or infinite */
+    if ((unsigned)(be - 960) > 92) /* outside 2^-63 <= |v| < 2^30, or NaN, or infinite */
         return p + snprintf(p, 32, "%.9g", v);
+    int k = BINADE_K[be - 960];
+    int e = 8 - k; /* floor((be - 1023) log10 2): the decimal exponent or one less */
     uint64_t mant = ab - ((uint64_t)(be - 1) << 52); /* the fraction with its hidden bit */
     /* |v| 10^k = (hi 2^64 + lo) 2^-(64 + r) with hi:lo = mant 5^k 2^t_k and
      * r = 1011 - be + t_k - k (18 <= r <= 26, also for k - 1 in the binades
@@ -99,7 +117,7 @@ static inline __attribute__((always_inline)) char *put9(char *p, double v)
      * below); w = hi << (26 - r) puts the
      * binary point at bit 26: |v| 10^k = (w + lo 2^-(64 - 26 + r)) 2^-26 */
     unsigned __int128 prod = (unsigned __int128)mant * POW5N[k];
-    uint64_t w = (uint64_t)(prod >> 64) << (be - 985 - POW5_SH[k]);
+    uint64_t w = (uint64_t)(prod >> 64) << BINADE_SHIFT[be - 960];
     if (w >= (uint64_t)1000000000 << 26) { /* |v| 10^k >= 10^9: e one more */
         if (k == 0) /* 10^9 <= |v| < 2^30 */
             return p + snprintf(p, 32, "%.9g", v);
@@ -120,8 +138,11 @@ static inline __attribute__((always_inline)) char *put9(char *p, double v)
     uint32_t d0 = m / 100000000u;
     uint64_t dw = digits8(m - 100000000u * d0);
     /* significant digits: 9 less the trailing zeros (the high '0' bytes) */
-    uint64_t z = dw ^ 0x3030303030303030u;
-    int nd = z ? 2 + ((63 ^ __builtin_clzll(z)) >> 3) : 1;
+    int nd = 9;
+    if ((dw >> 56) == '0') {
+        uint64_t z = dw ^ 0x3030303030303030u;
+        nd = z ? 2 + ((63 ^ __builtin_clzll(z)) >> 3) : 1;
+    }
     char c0 = (char)('0' + d0);
     *p = '-';
     p += bits >> 63;

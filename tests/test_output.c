@@ -157,8 +157,10 @@ static void test_format_number_random(void **state)
 }
 
 /* Every binary exponent, at a power of two, at its neighbours and inside
- * its octave: %.9g's text (the decimal exponent comes from the binary one,
- * so each needs to be right, and the bounds 78913 >> 18 relies on). */
+ * its octave: %.9g's text (the decimal exponent comes from a table by the
+ * binary one, so each entry needs to be right); and every power of ten of
+ * the exact path with its neighbours (a binade holding a power of ten
+ * takes a second product for the values above it). */
 static void test_format_number_every_exponent(void **state)
 {
     (void)state;
@@ -172,9 +174,6 @@ static void test_format_number_every_exponent(void **state)
         }
     }
     assert_true(tested > 10000);
-    /* floor(j log10 2) as (j 78913) >> 18 over the exponents it is used for */
-    for (int j = -1100; j <= 1100; j++)
-        assert_int_equal((j * 78913) >> 18, (int)floor(j * log10(2.0)));
     /* every power of ten the exact path can meet, and its neighbours */
     for (int d = -20; d <= 10; d++) {
         char s[16];
