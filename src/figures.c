@@ -446,20 +446,20 @@ static bs_atomic_file *two_panel_begin(bs_figure_set *set, bs_figure *f, const b
 }
 
 /* The start of a two-panel figure over the quarter car's time series
- * (accel, forces). NULL on error. */
+ * (accel, forces) in the travel window win (series_window). NULL on
+ * error. */
 static bs_atomic_file *series_figure_begin(bs_figure_set *set, bs_figure *f, const bs_study *st,
-                                           const char *command, bs_error *err)
+                                           const char *command, const double win[2],
+                                           bs_error *err)
 {
-    double xa, xb;
-    series_window(st, &xa, &xb);
     return two_panel_begin(set, f, st, command,
                            "series.dat, one block per speed; columns x_m t_s body_az_ms2 "
                            "body_ax_ms2 fx_kn fz_kn wheel_az_ms2",
-                           xa, xb, "set key top right title \"speed\"\n", err);
+                           win[0], win[1], "set key top right title \"speed\"\n", err);
 }
 
 static bs_status fig_accel(bs_figure_set *set, const bs_study *st, const char *command,
-                           bs_error *err)
+                           const double win[2], bs_error *err)
 {
     bs_figure *f = add_figure(set, "accel");
     snprintf(f->title, sizeof f->title, "Body acceleration against travel position, %s",
@@ -472,7 +472,7 @@ static bs_status fig_accel(bs_figure_set *set, const bs_study *st, const char *c
         unavailable(f, "the time series were not kept (--no-series)", "");
         return BS_OK;
     }
-    bs_atomic_file *g = series_figure_begin(set, f, st, command, err);
+    bs_atomic_file *g = series_figure_begin(set, f, st, command, win, err);
     if (!g)
         return err ? err->status : BS_EIO;
     FILE *fp = bs_atomic_file_stream(g);
@@ -491,7 +491,7 @@ static bs_status fig_accel(bs_figure_set *set, const bs_study *st, const char *c
 }
 
 static bs_status fig_forces(bs_figure_set *set, const bs_study *st, const char *command,
-                            bs_error *err)
+                            const double win[2], bs_error *err)
 {
     bs_figure *f = add_figure(set, "forces");
     snprintf(f->title, sizeof f->title, "Tyre force on the hub against travel position, %s",
@@ -504,7 +504,7 @@ static bs_status fig_forces(bs_figure_set *set, const bs_study *st, const char *
         unavailable(f, "the time series were not kept (--no-series)", "");
         return BS_OK;
     }
-    bs_atomic_file *g = series_figure_begin(set, f, st, command, err);
+    bs_atomic_file *g = series_figure_begin(set, f, st, command, win, err);
     if (!g)
         return err ? err->status : BS_EIO;
     FILE *fp = bs_atomic_file_stream(g);
@@ -1315,12 +1315,15 @@ bs_status bs_figures_write_study(const bs_study *st, const char *dir, bs_figure_
         if (s == BS_OK)
             s = fig_half(set, st, cmd, err);
     } else {
+        double win[2] = {0, 1}; /* the two series figures' window, one pass over x */
+        if (st->series)
+            series_window(st, &win[0], &win[1]);
         if (s == BS_OK && st->series)
             s = write_series_dat(set, st, err);
         if (s == BS_OK)
-            s = fig_accel(set, st, cmd, err);
+            s = fig_accel(set, st, cmd, win, err);
         if (s == BS_OK)
-            s = fig_forces(set, st, cmd, err);
+            s = fig_forces(set, st, cmd, win, err);
     }
     if (s == BS_OK)
         s = fig_belt(set, st, cmd, err);
