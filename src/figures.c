@@ -76,12 +76,13 @@ static char *dat_room(dat_buf *w)
     return w->b + w->n;
 }
 
-static void dat_num(dat_buf *w, double v, int last)
+/* A line of n <= 65 numbers, separated by spaces and followed by end (the
+ * first numbers of a line when end is ' '), each as num() writes it. */
+static void dat_row(dat_buf *w, const double *v, size_t n, char end)
 {
-    char *p = dat_room(w);
-    int len = bs_format_number(p, v);
-    p[len] = last ? '\n' : ' ';
-    w->n += (size_t)len + 1;
+    if (w->n + 32 * n + 1 > sizeof w->b)
+        dat_flush(w);
+    w->n += bs_format_row(w->b + w->n, v, n, ' ', end);
 }
 
 /* An integer (a count or a flag) and a newline, as fprintf("%d\n"). */
@@ -342,8 +343,14 @@ static void series_window(const bs_study *st, double *xa, double *xb)
     for (size_t i = 0; i < st->n; i++) {
         const bs_series *s = &st->series[i];
         for (size_t k = 0; k < s->n; k++) {
-            lo = fmin(lo, s->x[k]);
-            hi = fmax(hi, s->x[k]);
+            /* fmin(lo, x) and fmax(hi, x) without a call a sample: the
+             * same result for lo, hi not NaN (x itself on ties, NaN x
+             * skipped) */
+            double x = s->x[k];
+            if (x <= lo)
+                lo = x;
+            if (x >= hi)
+                hi = x;
         }
     }
     double end = bs_profile_x_end(st->profile) + st->scenario.tire.free_radius + 2.5;
@@ -374,13 +381,9 @@ static bs_status write_series_dat(const bs_figure_set *set, const bs_study *st, 
         dat_buf w;
         dat_begin(&w, fp);
         for (size_t k = 0; k < s->n; k++) {
-            dat_num(&w, s->x[k], 0);
-            dat_num(&w, s->t[k], 0);
-            dat_num(&w, s->azb[k], 0);
-            dat_num(&w, s->axb[k], 0);
-            dat_num(&w, s->fx[k] * 1e-3, 0);
-            dat_num(&w, s->fz[k] * 1e-3, 0);
-            dat_num(&w, s->azw[k], 1);
+            double row[7] = {s->x[k], s->t[k], s->azb[k], s->axb[k], s->fx[k] * 1e-3,
+                             s->fz[k] * 1e-3, s->azw[k]};
+            dat_row(&w, row, 7, '\n');
         }
         dat_flush(&w);
     }
@@ -443,20 +446,20 @@ static bs_atomic_file *two_panel_begin(bs_figure_set *set, bs_figure *f, const b
 }
 
 /* The start of a two-panel figure over the quarter car's time series
- * (accel, forces). NULL on error. */
+ * (accel, forces) in the travel window win (series_window). NULL on
+ * error. */
 static bs_atomic_file *series_figure_begin(bs_figure_set *set, bs_figure *f, const bs_study *st,
-                                           const char *command, bs_error *err)
+                                           const char *command, const double win[2],
+                                           bs_error *err)
 {
-    double xa, xb;
-    series_window(st, &xa, &xb);
     return two_panel_begin(set, f, st, command,
                            "series.dat, one block per speed; columns x_m t_s body_az_ms2 "
                            "body_ax_ms2 fx_kn fz_kn wheel_az_ms2",
-                           xa, xb, "set key top right title \"speed\"\n", err);
+                           win[0], win[1], "set key top right title \"speed\"\n", err);
 }
 
 static bs_status fig_accel(bs_figure_set *set, const bs_study *st, const char *command,
-                           bs_error *err)
+                           const double win[2], bs_error *err)
 {
     bs_figure *f = add_figure(set, "accel");
     snprintf(f->title, sizeof f->title, "Body acceleration against travel position, %s",
@@ -469,7 +472,7 @@ static bs_status fig_accel(bs_figure_set *set, const bs_study *st, const char *c
         unavailable(f, "the time series were not kept (--no-series)", "");
         return BS_OK;
     }
-    bs_atomic_file *g = series_figure_begin(set, f, st, command, err);
+    bs_atomic_file *g = series_figure_begin(set, f, st, command, win, err);
     if (!g)
         return err ? err->status : BS_EIO;
     FILE *fp = bs_atomic_file_stream(g);
@@ -488,7 +491,7 @@ static bs_status fig_accel(bs_figure_set *set, const bs_study *st, const char *c
 }
 
 static bs_status fig_forces(bs_figure_set *set, const bs_study *st, const char *command,
-                            bs_error *err)
+                            const double win[2], bs_error *err)
 {
     bs_figure *f = add_figure(set, "forces");
     snprintf(f->title, sizeof f->title, "Tyre force on the hub against travel position, %s",
@@ -501,7 +504,7 @@ static bs_status fig_forces(bs_figure_set *set, const bs_study *st, const char *
         unavailable(f, "the time series were not kept (--no-series)", "");
         return BS_OK;
     }
-    bs_atomic_file *g = series_figure_begin(set, f, st, command, err);
+    bs_atomic_file *g = series_figure_begin(set, f, st, command, win, err);
     if (!g)
         return err ? err->status : BS_EIO;
     FILE *fp = bs_atomic_file_stream(g);
@@ -550,10 +553,15 @@ static bs_status write_half_dat(const bs_figure_set *set, const bs_study *st, co
             col[k] = bs_channels_find(c, cols[k]);
         dat_buf w;
         dat_begin(&w, fp);
+        size_t nc = ncols < 64 ? ncols : 64;
+        /* the line ends after the last column (never, past 64 columns) */
+        char end = nc == ncols ? '\n' : ' ';
         for (size_t r = 0; x && r < c->n; r++) {
-            dat_num(&w, x[r], ncols == 0);
-            for (size_t k = 0; k < ncols && k < 64; k++)
-                dat_num(&w, col[k] ? col[k][r] * scale[k] : NAN, k + 1 == ncols);
+            double row[65];
+            row[0] = x[r];
+            for (size_t k = 0; k < nc; k++)
+                row[1 + k] = col[k] ? col[k][r] * scale[k] : NAN;
+            dat_row(&w, row, 1 + nc, end);
         }
         dat_flush(&w);
     }
@@ -566,8 +574,10 @@ static void half_window(const bs_study *st, double *xa, double *xb)
     for (size_t i = 0; i < st->n; i++) {
         const double *x = bs_channels_find(&st->half_series[i], "x_m");
         for (size_t k = 0; x && k < st->half_series[i].n; k++) {
-            lo = fmin(lo, x[k]);
-            hi = fmax(hi, x[k]);
+            if (x[k] <= lo) /* fmin and fmax, as in series_window */
+                lo = x[k];
+            if (x[k] >= hi)
+                hi = x[k];
         }
     }
     double end = bs_profile_x_end(st->profile) + st->scenario.half.wheelbase + 2.5;
@@ -877,10 +887,8 @@ static bs_status traverse_block(FILE *fp, bs_tire *t, const bs_profile *p, doubl
             dat_flush(&w);
             return bs_error_set(e, BS_ENUMERIC, "%s, x = %.4g m: non-finite force", label, x);
         }
-        dat_num(&w, x, 0);
-        dat_num(&w, r.fx * 1e-3, 0);
-        dat_num(&w, r.fz * 1e-3, 0);
-        dat_num(&w, bs_profile_height(p, x) * 1e3, 0);
+        double row[4] = {x, r.fx * 1e-3, r.fz * 1e-3, bs_profile_height(p, x) * 1e3};
+        dat_row(&w, row, 4, ' ');
         dat_int(&w, r.contact_nodes);
     }
     dat_flush(&w);
@@ -1307,12 +1315,15 @@ bs_status bs_figures_write_study(const bs_study *st, const char *dir, bs_figure_
         if (s == BS_OK)
             s = fig_half(set, st, cmd, err);
     } else {
+        double win[2] = {0, 1}; /* the two series figures' window, one pass over x */
+        if (st->series)
+            series_window(st, &win[0], &win[1]);
         if (s == BS_OK && st->series)
             s = write_series_dat(set, st, err);
         if (s == BS_OK)
-            s = fig_accel(set, st, cmd, err);
+            s = fig_accel(set, st, cmd, win, err);
         if (s == BS_OK)
-            s = fig_forces(set, st, cmd, err);
+            s = fig_forces(set, st, cmd, win, err);
     }
     if (s == BS_OK)
         s = fig_belt(set, st, cmd, err);
