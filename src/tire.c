@@ -223,8 +223,9 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->joff = n / 2 + 4;
     t->rtab = malloc(2 * (2 * (size_t)t->joff + 1) * sizeof *t->rtab);
     t->jnode = malloc((2 * (size_t)t->joff + 1) * sizeof *t->jnode);
-    t->cj = malloc(n * sizeof *t->cj);
-    t->cdelta = malloc(n * sizeof *t->cdelta);
+    /* the walk lists its crossings in cj, cdelta: at most one per ray index */
+    t->cj = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cj);
+    t->cdelta = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cdelta);
     t->cg = malloc(n * sizeof *t->cg);
     t->cd = malloc(n * sizeof *t->cd);
     t->cact = malloc(n * sizeof *t->cact);
@@ -757,11 +758,18 @@ static inline double atan2_fast(double y, double x)
 }
 
 typedef struct fan {
-    int jmin, jmax;   /* signed node range touched */
     double rmin2;     /* squared closest distance of the ground to the hub (inside the disk) */
     double cx, cz;    /* closest ground point relative to the hub */
     double lx, lz;    /* end of the last segment, if it was inside the disk */
     int lj;           /* its ray bracket (ray_bracket) */
+    /* The accepted crossings (0 < r < rf). While they come in increasing ray
+     * index (mono), each ray is crossed once and they are listed in walk
+     * order: the ray in t->cj, the distance in t->cdelta (gather turns it
+     * into delta), nc of them, the last ray lastj. Otherwise (a ray crossed
+     * again, the walk turning back in angle) the smallest distance per node
+     * is kept in t->rho over the rays jmin..jmax, and lastj = INT_MAX. */
+    int mono, nc, lastj;
+    int jmin, jmax;
 } fan;
 
 /* sin(theta_p - theta_j) |p| for the point p = (x, z) relative to the hub and
@@ -785,27 +793,59 @@ static int ray_bracket(const bs_tire *t, double x, double z)
     return j;
 }
 
-/* Ray j meets the ground at distance r: keep the first crossing. */
-static inline void ray_hit(bs_tire *t, int j, double r)
+/* The smallest distance per node in rho (the crossings out of order). */
+static inline void rho_keep(bs_tire *t, fan *f, int j, double r)
 {
     int i = t->jnode[j + t->joff];
-    if (r > 0 && r < t->rho[i])
+    if (r < t->rho[i])
         t->rho[i] = r;
+    if (j < f->jmin)
+        f->jmin = j;
+    if (j > f->jmax)
+        f->jmax = j;
+}
+
+/* An accepted crossing (0 < r < rf) of ray j that does not continue the
+ * list (j <= lastj): the listed crossings move to rho, and so do all later
+ * ones. */
+static void fan_keep(bs_tire *t, fan *f, int j, double r)
+{
+    if (f->mono) {
+        f->mono = 0;
+        f->lastj = INT_MAX;
+        f->jmin = INT_MAX;
+        f->jmax = INT_MIN;
+        for (int k = 0; k < f->nc; k++)
+            rho_keep(t, f, t->cj[k], t->cdelta[k]);
+        f->nc = 0;
+    }
+    rho_keep(t, f, j, r);
+}
+
+/* Ray j meets the ground at distance r: keep the first crossing. */
+static inline void ray_hit(bs_tire *t, fan *f, int j, double r)
+{
+    if (!(r > 0 && r < t->rf))
+        return;
+    if (j > f->lastj) {
+        t->cj[f->nc] = j;
+        t->cdelta[f->nc] = r;
+        f->nc++;
+        f->lastj = j;
+    } else {
+        fan_keep(t, f, j, r);
+    }
 }
 
 /* Ray j crosses the line through p with direction w (the walk has found
  * the crossing inside the segment): r = cross(p, w) / cross(e_j, w), with
- * cpw = cross(p, w) = px wz - pz wx. */
-static inline void ray_cross(bs_tire *t, int j, double cpw, double wx, double wz)
+ * cpw = cross(p, w) = px wz - pz wx. A ray parallel to the line (cross(e_j,
+ * w) = 0) gives an infinite or NaN r, which ray_hit refuses. */
+static inline void ray_cross(bs_tire *t, fan *f, int j, double cpw, double wx, double wz)
 {
     const double *rt = t->rtab + 2 * (j + t->joff);
     double cew = rt[1] * wz + rt[0] * wx; /* e = (sin, -cos) */
-    if (cew == 0.0)
-        return;
-    double r = cpw / cew;
-    int i = t->jnode[j + t->joff];
-    if (r > 0 && r < t->rho[i])
-        t->rho[i] = r;
+    ray_hit(t, f, j, cpw / cew);
 }
 
 /* Casts the node rays that segment (p, q) (relative to the hub) meets: the
@@ -865,7 +905,6 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
         vx = px + s1 * wx;
         vz = pz + s1 * wz;
     }
-    const int ju = j;
     const double cpw = px * wz - pz * wx;
     /* Walk to v's bracket, casting every ray passed: going up, ray j + 1 is
      * past u (ray_side(j + 1, u) < 0) and reached by v when
@@ -874,21 +913,17 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
     if (dv >= 0) {
         do {
             j++;
-            ray_cross(t, j, cpw, wx, wz);
+            ray_cross(t, f, j, cpw, wx, wz);
         } while ((dv = ray_side(t, j + 1, vx, vz)) >= 0);
     } else {
         while ((dv = ray_side(t, j, vx, vz)) < 0) {
-            ray_cross(t, j, cpw, wx, wz);
+            ray_cross(t, f, j, cpw, wx, wz);
             j--;
         }
         if (dv == 0) /* v exactly on ray j (a turning point in angle) */
-            ray_hit(t, j, vx * t->rtab[2 * (j + t->joff) + 1] - vz * t->rtab[2 * (j + t->joff)]);
+            ray_hit(t, f, j,
+                    vx * t->rtab[2 * (j + t->joff) + 1] - vz * t->rtab[2 * (j + t->joff)]);
     }
-    int lo = ju < j ? ju : j, hi = ju < j ? j : ju;
-    if (lo < f->jmin)
-        f->jmin = lo;
-    if (hi > f->jmax)
-        f->jmax = hi;
     if (qq <= rf2) {
         f->lx = qx;
         f->lz = qz;
@@ -902,8 +937,10 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
 static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, size_t k0,
                          size_t k1, double xh, double zh)
 {
-    const double rf2 = t->rf * t->rf;
+    const double rf = t->rf, rf2 = rf * rf;
     const double *rt = t->rtab + 2 * t->joff; /* rt[2 j] = cos, rt[2 j + 1] = sin of ray j */
+    int *cj = t->cj;
+    double *cr = t->cdelta;
     size_t k = k0;
     while (k < k1) {
         double px = X[k] - xh, pz = Z[k] - zh;
@@ -922,8 +959,8 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
         }
         fan_segment(t, f, px, pz, qx, qz);
         /* q is inside the disk with its bracket in f->lj: run on */
-        double rmin2 = f->rmin2;
-        int j = f->lj, jmin = f->jmin, jmax = f->jmax;
+        double rmin2 = f->rmin2, cx = f->cx, cz = f->cz;
+        int j = f->lj, nc = f->nc, lastj = f->lastj;
         double pp = qx * qx + qz * qz;
         /* rays j (c0, s0) and j + 1 (c1, s1), reloaded when j moves */
         double c0 = rt[2 * j], s0 = rt[2 * j + 1], c1 = rt[2 * j + 2], s1 = rt[2 * j + 3];
@@ -939,8 +976,8 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
             /* closest point: q, or inside the segment (p was seen already) */
             if (qq < rmin2) {
                 rmin2 = qq;
-                f->cx = qx;
-                f->cz = qz;
+                cx = qx;
+                cz = qz;
             }
             double pw = px * wx + pz * wz;
             if (pw < 0) {
@@ -950,8 +987,8 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
                     if (num < rmin2 * ww) {
                         double sc = -pw / ww;
                         rmin2 = num / ww;
-                        f->cx = px + sc * wx;
-                        f->cz = pz + sc * wz;
+                        cx = px + sc * wx;
+                        cz = pz + sc * wz;
                     }
                 }
             }
@@ -959,35 +996,41 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
             double dv = qx * c1 + qz * s1;
             if (dv >= 0) {
                 const double cpw = px * wz - pz * wx;
-                if (j < jmin)
-                    jmin = j;
                 do {
                     j++;
-                    ray_cross(t, j, cpw, wx, wz);
+                    double r = cpw / (rt[2 * j + 1] * wz + rt[2 * j] * wx);
+                    if (r > 0 && r < rf) {
+                        if (j > lastj) { /* ray_hit's list, inline */
+                            cj[nc] = j;
+                            cr[nc] = r;
+                            nc++;
+                            lastj = j;
+                        } else {
+                            f->nc = nc;
+                            fan_keep(t, f, j, r);
+                            nc = f->nc;
+                            lastj = f->lastj;
+                        }
+                    }
                 } while ((dv = qx * rt[2 * j + 2] + qz * rt[2 * j + 3]) >= 0);
-                if (j > jmax)
-                    jmax = j;
                 c0 = rt[2 * j];
                 s0 = rt[2 * j + 1];
                 c1 = rt[2 * j + 2];
                 s1 = rt[2 * j + 3];
             } else if ((dv = qx * c0 + qz * s0) <= 0) {
+                f->nc = nc;
+                f->lastj = lastj;
                 if (dv < 0) {
                     const double cpw = px * wz - pz * wx;
-                    if (j > jmax)
-                        jmax = j;
                     do {
-                        ray_cross(t, j, cpw, wx, wz);
+                        ray_cross(t, f, j, cpw, wx, wz);
                         j--;
                     } while ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) < 0);
                 }
-                if (dv == 0) { /* q exactly on ray j */
-                    ray_hit(t, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
-                    if (j > jmax)
-                        jmax = j;
-                }
-                if (j < jmin)
-                    jmin = j;
+                if (dv == 0) /* q exactly on ray j */
+                    ray_hit(t, f, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
+                nc = f->nc;
+                lastj = f->lastj;
                 c0 = rt[2 * j];
                 s0 = rt[2 * j + 1];
                 c1 = rt[2 * j + 2];
@@ -995,8 +1038,10 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
             }
         }
         f->rmin2 = rmin2;
-        f->jmin = jmin;
-        f->jmax = jmax;
+        f->cx = cx;
+        f->cz = cz;
+        f->nc = nc;
+        f->lastj = lastj;
         f->lj = j;
         /* the point whose bracket j is: q, or p if the run stopped at a q
          * outside the disk */
@@ -1010,15 +1055,14 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
     }
 }
 
-/* Collects candidates from rho over [jmin, jmax] and resets rho there; the
- * warm-started contact nodes among them are linked (link_contacts). */
-static void gather(bs_tire *t, const fan *f)
+/* The candidates of the walk, in increasing signed index j: from the list
+ * (its distances turned into delta = rf - rho) or from rho over [jmin,
+ * jmax] (reset there); the warm-started contact nodes among them are
+ * linked (link_contacts). */
+static void gather(bs_tire *t, fan *f)
 {
     const double rf = t->rf;
-    int nc = 0;
-    int j0 = f->jmin, j1 = f->jmax;
-    if (j1 - j0 + 1 > t->n) /* cannot happen without a hub in the ground */
-        j1 = j0 + t->n - 1;
+    const int n = t->n;
     /* the arrays in locals: the byte stores to cact would otherwise make
      * the compiler read every pointer of t again */
     const int *jnode = t->jnode + t->joff;
@@ -1027,25 +1071,50 @@ static void gather(bs_tire *t, const fan *f)
     int *cj = t->cj, *cnext = t->cnext, *cprev = t->cprev;
     unsigned char *cact = t->cact;
     int na = 0, first = -1, last = -1;
-    for (int j = j0; j <= j1; j++) {
-        int i = jnode[j];
-        double r = rho[i];
-        if (r < rf) {
-            cj[nc] = j;
-            cdelta[nc] = rf - r;
+    int nc = f->nc;
+    if (f->mono && nc > 0 && cj[nc - 1] - cj[0] >= n) /* cannot happen without a hub in the ground */
+        fan_keep(t, f, cj[0], cdelta[0]); /* to rho, as out of order */
+    if (f->mono) {
+        for (int k = 0; k < nc; k++) {
+            int i = jnode[cj[k]];
+            cdelta[k] = rf - cdelta[k];
             unsigned char a = prev[i]; /* warm start */
-            cact[nc] = a;
+            cact[k] = a;
             if (a) { /* linked as link_contacts would */
                 if (last >= 0)
-                    cnext[last] = nc;
+                    cnext[last] = k;
                 else
-                    first = nc;
-                cprev[nc] = last;
-                last = nc;
+                    first = k;
+                cprev[k] = last;
+                last = k;
                 na++;
             }
-            nc++;
-            rho[i] = rf;
+        }
+    } else {
+        nc = 0;
+        int j0 = f->jmin, j1 = f->jmax;
+        if (j1 - j0 + 1 > n) /* cannot happen without a hub in the ground */
+            j1 = j0 + n - 1;
+        for (int j = j0; j <= j1; j++) {
+            int i = jnode[j];
+            double r = rho[i];
+            if (r < rf) {
+                cj[nc] = j;
+                cdelta[nc] = rf - r;
+                unsigned char a = prev[i]; /* warm start */
+                cact[nc] = a;
+                if (a) { /* linked as link_contacts would */
+                    if (last >= 0)
+                        cnext[last] = nc;
+                    else
+                        first = nc;
+                    cprev[nc] = last;
+                    last = nc;
+                    na++;
+                }
+                nc++;
+                rho[i] = rf;
+            }
         }
     }
     if (na > 0) {
@@ -1101,7 +1170,7 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         flat_materialize(t); /* its contact set warm-starts this solve */
     const double *X = p->x, *Z = p->z;
     const size_t n = p->n;
-    fan f = {INT_MAX, INT_MIN, INFINITY, 0, 0, NAN, NAN, 0};
+    fan f = {INFINITY, 0, 0, NAN, NAN, 0, 1, 0, INT_MIN, INT_MAX, INT_MIN};
     double xl = xh - rf, xr = xh + rf;
     /* Narrow the window: ground no higher than zmax enters the disk only
      * within sqrt(rf^2 - (zh - zmax)^2) of the hub. */
@@ -1126,13 +1195,7 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     fan_polyline(t, &f, X, Z, k0, k1, xh, zh);
     if (xr > X[n - 1])
         fan_segment(t, &f, X[n - 1] - xh, Z[n - 1] - zh, xr + 1.0 - xh, Z[n - 1] - zh);
-    if (f.jmin <= f.jmax) {
-        gather(t, &f);
-    } else {
-        t->ncand = 0;
-        t->na = 0;
-        t->afirst = -1;
-    }
+    gather(t, &f);
     t->hx = xh;
     t->hz = zh;
     solve_lcp(t, res, 1);
