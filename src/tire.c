@@ -161,11 +161,15 @@ struct bs_tire {
     double *arc_end;    /* arc_end[m] = S(m)/S(m+1): an arc end's weight at its own side */
     double *arc_far;    /* arc_far[m] = S(1)/S(m+1): the far end's weight, m = 1..n-1 */
 
-    /* Warm start: contact flags of the previous solve, per node. */
+    /* Warm start: the contact nodes of the previous solve, their signed
+     * indices j in increasing order (prev_list, nprev of them); prev is
+     * scratch, zero between solves (prev_mark). */
     unsigned char *prev;
     int *prev_list;
     int nprev;
     int warm;
+    int cact_stale;      /* cact not written by the last solve: fill_full rebuilds it
+                            from the contact positions in alist (na of them) */
 
     /* Flat road (design §2: the answer depends on the deflection alone).
      * Over a contact run |j| <= J on flat ground, delta_j = rf - h / c_j, so
@@ -367,8 +371,6 @@ void bs_tire_reset(bs_tire *t)
         flat_materialize(t);
     t->flat_warm_J = -1;
     t->flat_warm_Jc = -1;
-    for (int k = 0; k < t->nprev; k++)
-        t->prev[t->prev_list[k]] = 0;
     t->nprev = 0;
 }
 
@@ -383,6 +385,14 @@ void bs_tire_set_warm_start(bs_tire *t, int on)
 static inline int node_of(const bs_tire *t, int j)
 {
     return j < 0 ? j + t->n : (j >= t->n ? j - t->n : j);
+}
+
+/* Flags the previous contact nodes in prev (v = 1) or clears them (v = 0). */
+static void prev_mark(bs_tire *t, unsigned char v)
+{
+    const int *jnode = t->jnode + t->joff;
+    for (int k = 0; k < t->nprev; k++)
+        t->prev[jnode[t->prev_list[k]]] = v;
 }
 
 static inline int floor_int(double v)
@@ -695,11 +705,7 @@ static void solve_lcp(bs_tire *t, bs_tire_result *res, int linked)
     }
     /* Remember the contact set; sum the hub force (in candidate order).
      * The arrays in locals, as in gather. */
-    unsigned char *prev = t->prev;
-    int *prev_list = t->prev_list, nprev = t->nprev;
-    for (int k = 0; k < nprev; k++)
-        prev[prev_list[k]] = 0;
-    nprev = 0;
+    int *prev_list = t->prev_list, nprev = 0;
     double sx = 0.0, sz = 0.0;
     double clen = 0.0;
     double px = 0, pz = 0; /* ground point of the previous contact node */
@@ -711,8 +717,7 @@ static void solve_lcp(bs_tire *t, bs_tire_result *res, int linked)
         int k = afirst, kprev = -2;
         do {
             int i = jnode[cj[k]];
-            prev[i] = 1;
-            prev_list[nprev++] = i;
+            prev_list[nprev++] = cj[k];
             double g = cg[k];
             sx += g * sn[i];
             sz += g * cs[i];
@@ -737,6 +742,7 @@ static void solve_lcp(bs_tire *t, bs_tire_result *res, int linked)
     res->cold = cold;
     res->flat = 0;
     t->full_valid = 0;
+    t->cact_stale = 0;
 }
 
 /* ------------------------------------------------------ ground distances */
@@ -1072,6 +1078,7 @@ static void gather(bs_tire *t, fan *f)
     unsigned char *cact = t->cact;
     int na = 0, first = -1, last = -1;
     int nc = f->nc;
+    prev_mark(t, 1);
     if (f->mono && nc > 0 && cj[nc - 1] - cj[0] >= n) /* cannot happen without a hub in the ground */
         fan_keep(t, f, cj[0], cdelta[0]); /* to rho, as out of order */
     if (f->mono) {
@@ -1117,6 +1124,7 @@ static void gather(bs_tire *t, fan *f)
             }
         }
     }
+    prev_mark(t, 0);
     if (na > 0) {
         cnext[last] = first;
         cprev[first] = last;
@@ -1124,6 +1132,200 @@ static void gather(bs_tire *t, fan *f)
     t->afirst = first;
     t->na = na;
     t->ncand = nc;
+}
+
+/* Contact force at candidate position k of the listed candidates
+ * (cj[k] = j0 + k) between the contact positions kp and kn: force_at. */
+static inline double list_force(const bs_tire *t, int k, int kp, int kn)
+{
+    const int n = t->n;
+    const double *cdelta = t->cdelta;
+    const int m_r = kn - k - 1 + (kn <= k ? n : 0); /* free nodes to the right */
+    const int m_l = k - kp - 1 + (kp >= k ? n : 0); /* free nodes to the left */
+    const double da = cdelta[k];
+    double dright, dleft;
+    if (m_r == 0)
+        dright = cdelta[kn];
+    else
+        dright = da * t->arc_end[m_r] + cdelta[kn] * t->arc_far[m_r];
+    if (m_l == 0)
+        dleft = cdelta[kp];
+    else
+        dleft = cdelta[kp] * t->arc_far[m_l] + da * t->arc_end[m_l];
+    return t->Kd * da - t->kb * (dleft + dright);
+}
+
+/* Whether a free candidate of the listed candidates between the contact
+ * positions k and kn (cyclically) is inside the ground: check_free's test. */
+static int list_free_inside(const bs_tire *t, int k, int kn)
+{
+    const int n = t->n, nc = t->ncand;
+    const double *cdelta = t->cdelta, *qp = t->qpow, *om = t->omq;
+    const int m = kn - k - 1 + (kn <= k ? n : 0);
+    if (m == 0)
+        return 0;
+    const double a = cdelta[k], b = cdelta[kn];
+    const double inv = 1.0 / om[2 * m + 2];
+    const int fend = kn > k ? kn : nc;
+    for (int f = k + 1; f < fend; f++) {
+        const int p = f - k;
+        double dk = (a * qp[p] * om[2 * (m + 1 - p)] + b * qp[m + 1 - p] * om[2 * p]) * inv;
+        if (dk < cdelta[f])
+            return 1;
+    }
+    if (kn <= k)
+        for (int f = 0; f < kn; f++) {
+            const int p = f - k + n;
+            double dk = (a * qp[p] * om[2 * (m + 1 - p)] + b * qp[m + 1 - p] * om[2 * p]) * inv;
+            if (dk < cdelta[f])
+                return 1;
+        }
+    return 0;
+}
+
+/* The warm start's common case, checked in one pass: the candidates are
+ * the listed crossings with consecutive ray indices (cj[k] = cj[0] + k), the
+ * previous contact nodes among them sit at positions A[0..na) (increasing),
+ * and with that contact set no contact force is negative and no free
+ * candidate is inside the ground. That set is then the solution
+ * (release_negative and check_free would change nothing: the same forces
+ * and deflections, computed here by the same expressions), and the hub
+ * force and contact length are summed as solve_lcp sums them, node by node
+ * in candidate order. Returns 1 if solved, 0 if a check fails. */
+static int warm_verify(bs_tire *t, const int *A, int na, bs_tire_result *res)
+{
+    const double *cdelta = t->cdelta, *rt = t->rtab + 2 * t->joff;
+    const double Kd = t->Kd, kb = t->kb, rf = t->rf, dphi = t->dphi;
+    const int j0 = t->cj[0];
+    double *cg = t->cg;
+    double sx = 0.0, sz = 0.0, clen = 0.0;
+    double px = 0, pz = 0; /* ground point of the previous contact node */
+    int kprev = -2;
+    /* one contact node's share of the sums (solve_lcp's loop) */
+#define WARM_SUM(k, g)                                                                            \
+    do {                                                                                          \
+        const double c_ = rt[2 * (j0 + (k))], s_ = rt[2 * (j0 + (k)) + 1];                        \
+        sx += (g) * s_;                                                                           \
+        sz += (g) * c_;                                                                           \
+        double r_ = rf - cdelta[k];                                                               \
+        double x_ = r_ * s_, z_ = -r_ * c_;                                                       \
+        if (kprev == (k) - 1)                                                                     \
+            clen += sqrt((x_ - px) * (x_ - px) + (z_ - pz) * (z_ - pz));                          \
+        else                                                                                      \
+            clen += r_ * dphi; /* a new patch: one node spacing */                                \
+        kprev = (k);                                                                              \
+        px = x_;                                                                                  \
+        pz = z_;                                                                                  \
+    } while (0)
+    const int k0 = A[0], k1 = A[na - 1];
+    if (k1 - k0 == na - 1) {
+        /* one patch k0 .. k1: its inner nodes have both neighbours in contact */
+        if (list_free_inside(t, k1, k0))
+            return 0;
+        double g = list_force(t, k0, k1, na > 1 ? k0 + 1 : k0);
+        if (g < 0)
+            return 0;
+        cg[k0] = g;
+        WARM_SUM(k0, g);
+        if (na > 1) {
+            double dl = cdelta[k0], da = cdelta[k0 + 1];
+            for (int k = k0 + 1; k < k1; k++) {
+                const double dr = cdelta[k + 1];
+                g = Kd * da - kb * (dl + dr);
+                if (g < 0)
+                    return 0;
+                cg[k] = g;
+                const double c = rt[2 * (j0 + k)], s = rt[2 * (j0 + k) + 1];
+                sx += g * s;
+                sz += g * c;
+                double r = rf - da;
+                double x = r * s, z = -r * c;
+                clen += sqrt((x - px) * (x - px) + (z - pz) * (z - pz));
+                px = x;
+                pz = z;
+                dl = da;
+                da = dr;
+            }
+            kprev = k1 - 1;
+            g = list_force(t, k1, k1 - 1, k0);
+            if (g < 0)
+                return 0;
+            cg[k1] = g;
+            WARM_SUM(k1, g);
+        }
+    } else {
+        for (int a = 0; a < na; a++) {
+            const int k = A[a];
+            const int kn = A[a + 1 < na ? a + 1 : 0], kp = A[a > 0 ? a - 1 : na - 1];
+            const double g = list_force(t, k, kp, kn);
+            if (g < 0 || list_free_inside(t, k, kn))
+                return 0;
+            cg[k] = g;
+            WARM_SUM(k, g);
+        }
+    }
+#undef WARM_SUM
+    int *prev_list = t->prev_list;
+    for (int a = 0; a < na; a++)
+        prev_list[a] = j0 + A[a];
+    t->nprev = na;
+    t->na = na;
+    t->afirst = k0;
+    t->cact_stale = 1;
+    res->fx = -t->fscale * sx;
+    res->fz = t->fscale * sz;
+    res->contact_nodes = na;
+    res->contact_length = clen;
+    res->iterations = 1;
+    res->cold = 0;
+    res->flat = 0;
+    t->full_valid = 0;
+    return 1;
+}
+
+/* The warm start from the walk's list (warm_verify). Returns 0 if it does
+ * not apply (gather then collects the candidates), 1 if solved, 2 if the
+ * candidates and the warm contact set are set up (flags and links, as
+ * gather sets them) for solve_lcp. */
+static int warm_solve(bs_tire *t, const fan *f, bs_tire_result *res)
+{
+    const int nc = f->nc, n = t->n;
+    const int *cj = t->cj;
+    if (!f->mono || nc == 0 || !t->warm || t->nprev == 0 || cj[nc - 1] - cj[0] != nc - 1)
+        return 0;
+    /* the previous contact nodes among the candidates: positions, in order */
+    const int j0 = cj[0], np = t->nprev;
+    const int *pl = t->prev_list;
+    int *A = t->alist;
+    int na = 0, last = -1;
+    for (int k = 0; k < np; k++) {
+        int pos = pl[k] - j0;
+        if (pos < 0)
+            pos += n;
+        else if (pos >= nc)
+            pos -= n;
+        if (pos >= 0 && pos < nc) {
+            if (pos <= last)
+                return 0; /* not in order: gather sorts it out */
+            A[na++] = pos;
+            last = pos;
+        }
+    }
+    if (na == 0)
+        return 0;
+    const double rf = t->rf;
+    double *cdelta = t->cdelta;
+    for (int k = 0; k < nc; k++)
+        cdelta[k] = rf - cdelta[k];
+    t->ncand = nc;
+    if (warm_verify(t, A, na, res))
+        return 1;
+    unsigned char *cact = t->cact;
+    memset(cact, 0, nc);
+    for (int a = 0; a < na; a++)
+        cact[A[a]] = 1;
+    link_contacts(t);
+    return 2;
 }
 
 static void rim_force(const bs_tire *t, double rmin, double ux, double uz, bs_tire_result *res)
@@ -1195,10 +1397,13 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     fan_polyline(t, &f, X, Z, k0, k1, xh, zh);
     if (xr > X[n - 1])
         fan_segment(t, &f, X[n - 1] - xh, Z[n - 1] - zh, xr + 1.0 - xh, Z[n - 1] - zh);
-    gather(t, &f);
     t->hx = xh;
     t->hz = zh;
-    solve_lcp(t, res, 1);
+    int w = warm_solve(t, &f, res);
+    if (w == 0)
+        gather(t, &f);
+    if (w != 1)
+        solve_lcp(t, res, 1);
     double rmin = sqrt(f.rmin2);
     if (rmin > 0 && isfinite(rmin))
         rim_force(t, rmin, f.cx / rmin, f.cz / rmin, res);
@@ -1226,16 +1431,12 @@ static void flat_materialize(bs_tire *t)
     }
     t->ncand = nc;
     active_pass(t, 1);
-    for (int k = 0; k < t->nprev; k++)
-        t->prev[t->prev_list[k]] = 0;
     t->nprev = 0;
     for (int k = 0; k < nc; k++)
-        if (t->cact[k]) {
-            int i = node_of(t, t->cj[k]);
-            t->prev[i] = 1;
-            t->prev_list[t->nprev++] = i;
-        }
+        if (t->cact[k])
+            t->prev_list[t->nprev++] = t->cj[k];
     t->flat_pending = 0;
+    t->cact_stale = 0;
 }
 
 /* Deflection of the first free node next to a run |j| <= J, and whether
@@ -1306,6 +1507,7 @@ static bs_status flat_solve(bs_tire *t, double deflection, bs_tire_result *res, 
         /* Contact reaching the horizontal: not a tyre any more, but solve it
          * with the general path all the same. */
         int nc = 0;
+        prev_mark(t, 1);
         for (int j = -Jc; j <= Jc; j++) {
             int i = node_of(t, j);
             t->cj[nc] = j;
@@ -1313,6 +1515,7 @@ static bs_status flat_solve(bs_tire *t, double deflection, bs_tire_result *res, 
             t->cact[nc] = t->prev[i]; /* warm start */
             nc++;
         }
+        prev_mark(t, 0);
         t->ncand = nc;
         t->flat_pending = 0;
         t->flat_warm_J = -1;
@@ -1466,6 +1669,12 @@ static void fill_full(bs_tire *t)
         return;
     if (t->flat_pending)
         flat_materialize(t);
+    if (t->cact_stale) {
+        memset(t->cact, 0, t->ncand);
+        for (int a = 0; a < t->na; a++)
+            t->cact[t->alist[a]] = 1;
+        t->cact_stale = 0;
+    }
     const int n = t->n;
     memset(t->d, 0, n * sizeof *t->d);
     memset(t->delta, 0, n * sizeof *t->delta);

@@ -274,6 +274,70 @@ static void test_warm_cold(void **state)
     bs_tire_free(c);
 }
 
+/* Warm-started solves equal cold ones bit for bit: the contact set both
+ * reach is the unique solution, and its forces and sums come from the same
+ * expressions in the same order, whichever path (the one-pass check of the
+ * previous contact set, the release/grow rounds, the cold algorithm) found
+ * it. Traverses with the hub height moving (so contact sets grow and
+ * shrink) over a step up, a step down, a ramp, a cleat with vertical faces
+ * (two patches) and the paper's bump, at N = 360 and 2880; the per-node
+ * views (deflections, forces, contact flags) too, every 17th solve. */
+static void test_warm_equals_cold(void **state)
+{
+    (void)state;
+    double ux[] = {0.0, 0.0}, uz[] = {0.0, 0.03};
+    double dx[] = {0.0, 0.0}, dz[] = {0.04, 0.0};
+    double rx[] = {0.0, 0.25, 0.6}, rz[] = {0.0, 0.04, 0.04};
+    double cx[] = {0.0, 0.0, 0.04, 0.04, 0.1, 0.1, 0.14, 0.14};
+    double cz[] = {0.0, 0.02, 0.02, 0.0, 0.0, 0.02, 0.02, 0.0};
+    bs_profile *ps[5] = {poly(ux, uz, 2), poly(dx, dz, 2), poly(rx, rz, 3), poly(cx, cz, 8),
+                         paper_bump()};
+    const int nodes[2] = {360, 2880};
+    for (int q = 0; q < 2; q++) {
+        bs_tire *w = make_tire(nodes[q], -1, -1);
+        bs_tire *c = make_tire(nodes[q], -1, -1);
+        bs_tire_set_warm_start(c, 0);
+        const int n = nodes[q];
+        int solves = 0, one_pass = 0, views = 0;
+        for (int k = 0; k < 5; k++) {
+            const double step = q == 0 ? 0.0011 : 0.0043;
+            for (double x = -0.45; x < 1.35; x += step) {
+                bs_tire_result a, b;
+                double zh = 0.283 + 0.012 * sin(9 * x) + (k == 1 ? 0.04 : 0.0);
+                if (zh <= bs_profile_height(ps[k], x) + 0.05)
+                    continue;
+                assert_int_equal(bs_tire_solve(w, ps[k], x, zh, &a, NULL), BS_OK);
+                assert_int_equal(bs_tire_solve(c, ps[k], x, zh, &b, NULL), BS_OK);
+                assert_int_equal(b.cold, 1);
+                assert_memory_equal(&a.fx, &b.fx, sizeof a.fx);
+                assert_memory_equal(&a.fz, &b.fz, sizeof a.fz);
+                assert_memory_equal(&a.contact_length, &b.contact_length, sizeof a.contact_length);
+                assert_memory_equal(&a.deflection, &b.deflection, sizeof a.deflection);
+                assert_int_equal(a.contact_nodes, b.contact_nodes);
+                if (++views % 17 == 0) {
+                    assert_memory_equal(bs_tire_deflection(w), bs_tire_deflection(c),
+                                        n * sizeof(double));
+                    assert_memory_equal(bs_tire_contact_force(w), bs_tire_contact_force(c),
+                                        n * sizeof(double));
+                    assert_memory_equal(bs_tire_ground_deflection(w),
+                                        bs_tire_ground_deflection(c), n * sizeof(double));
+                    assert_memory_equal(bs_tire_contact(w), bs_tire_contact(c), (size_t)n);
+                }
+                if (!a.flat) {
+                    solves++;
+                    one_pass += !a.cold && a.iterations == 1;
+                }
+            }
+        }
+        assert_true(solves > (q == 0 ? 3000 : 700));
+        assert_true(one_pass > solves / 4); /* the warm start's one pass was exercised */
+        bs_tire_free(w);
+        bs_tire_free(c);
+    }
+    for (int k = 0; k < 5; k++)
+        bs_profile_free(ps[k]);
+}
+
 /* At N = 2880 (the ray walk and the linear active set where contact sets are
  * hundreds of nodes and change by several nodes a step): a warm traverse and
  * an all-cold one agree, the warm one never needs the cold fallback on the
@@ -544,6 +608,7 @@ int main(void)
         cmocka_unit_test(test_complementarity),
         cmocka_unit_test(test_warm_cold),
         cmocka_unit_test(test_warm_cold_high_n),
+        cmocka_unit_test(test_warm_equals_cold),
         cmocka_unit_test(test_wall_beside_hub),
         cmocka_unit_test(test_convergence_in_n),
         cmocka_unit_test(test_calibration),
