@@ -149,6 +149,7 @@ struct bs_tire {
      * (node i = j mod n); j in (-n/2 - 1, n/2 + 1). */
     int ncand;
     int *cj;            /* signed node index */
+    double *cr;         /* m, the walk's listed distances (fan) */
     double *cdelta;     /* m, delta */
     double *cg;         /* N, contact force (0 if free) */
     double *cd;         /* m, deflection at the candidate */
@@ -168,8 +169,8 @@ struct bs_tire {
     int *prev_list;
     int nprev;
     int warm;
-    int cact_stale;      /* cact not written by the last solve: fill_full rebuilds it
-                            from the contact positions in alist (na of them) */
+    int cact_stale;      /* cact not written by the last solve (warm_verify): fill_full
+                            rebuilds it from prev_list */
 
     /* Flat road (design §2: the answer depends on the deflection alone).
      * Over a contact run |j| <= J on flat ground, delta_j = rf - h / c_j, so
@@ -230,6 +231,7 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     /* the walk lists its crossings in cj, cdelta: at most one per ray index */
     t->cj = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cj);
     t->cdelta = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cdelta);
+    t->cr = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cr);
     t->cg = malloc(n * sizeof *t->cg);
     t->cd = malloc(n * sizeof *t->cd);
     t->cact = malloc(n * sizeof *t->cact);
@@ -252,7 +254,7 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->fc0 = malloc((t->flat_jmax + 1) * sizeof *t->fc0);
     t->fp = malloc((t->flat_jmax + 1) * sizeof *t->fp);
     t->fq = malloc((t->flat_jmax + 1) * sizeof *t->fq);
-    if (!t->rtab || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->rho || !t->cj || !t->cdelta ||
+    if (!t->rtab || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->rho || !t->cj || !t->cdelta || !t->cr ||
         !t->cg || !t->cd || !t->cact || !t->alist || !t->cprev || !t->cnext || !t->wstack ||
         !t->arc_end || !t->arc_far || !t->prev || !t->prev_list || !t->d ||
         !t->delta || !t->g || !t->contact || !t->wlist) {
@@ -338,6 +340,7 @@ void bs_tire_free(bs_tire *t)
     free(t->jnode);
     free(t->cj);
     free(t->cdelta);
+    free(t->cr);
     free(t->cg);
     free(t->cd);
     free(t->cact);
@@ -822,7 +825,7 @@ static void fan_keep(bs_tire *t, fan *f, int j, double r)
         f->jmin = INT_MAX;
         f->jmax = INT_MIN;
         for (int k = 0; k < f->nc; k++)
-            rho_keep(t, f, t->cj[k], t->cdelta[k]);
+            rho_keep(t, f, t->cj[k], t->cr[k]);
         f->nc = 0;
     }
     rho_keep(t, f, j, r);
@@ -835,7 +838,8 @@ static inline void ray_hit(bs_tire *t, fan *f, int j, double r)
         return;
     if (j > f->lastj) {
         t->cj[f->nc] = j;
-        t->cdelta[f->nc] = r;
+        t->cr[f->nc] = r;
+        t->cdelta[f->nc] = t->rf - r;
         f->nc++;
         f->lastj = j;
     } else {
@@ -946,7 +950,7 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
     const double rf = t->rf, rf2 = rf * rf;
     const double *rt = t->rtab + 2 * t->joff; /* rt[2 j] = cos, rt[2 j + 1] = sin of ray j */
     int *cj = t->cj;
-    double *cr = t->cdelta;
+    double *cr = t->cr, *cd = t->cdelta;
     size_t k = k0;
     while (k < k1) {
         double px = X[k] - xh, pz = Z[k] - zh;
@@ -1009,6 +1013,7 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
                         if (j > lastj) { /* ray_hit's list, inline */
                             cj[nc] = j;
                             cr[nc] = r;
+                            cd[nc] = rf - r;
                             nc++;
                             lastj = j;
                         } else {
@@ -1080,11 +1085,10 @@ static void gather(bs_tire *t, fan *f)
     int nc = f->nc;
     prev_mark(t, 1);
     if (f->mono && nc > 0 && cj[nc - 1] - cj[0] >= n) /* cannot happen without a hub in the ground */
-        fan_keep(t, f, cj[0], cdelta[0]); /* to rho, as out of order */
+        fan_keep(t, f, cj[0], t->cr[0]); /* to rho, as out of order */
     if (f->mono) {
         for (int k = 0; k < nc; k++) {
             int i = jnode[cj[k]];
-            cdelta[k] = rf - cdelta[k];
             unsigned char a = prev[i]; /* warm start */
             cact[k] = a;
             if (a) { /* linked as link_contacts would */
@@ -1185,14 +1189,15 @@ static int list_free_inside(const bs_tire *t, int k, int kn)
 
 /* The warm start's common case, checked in one pass: the candidates are
  * the listed crossings with consecutive ray indices (cj[k] = cj[0] + k), the
- * previous contact nodes among them sit at positions A[0..na) (increasing),
+ * previous contact nodes among them sit at positions A[0..na) (increasing;
+ * A = NULL: the positions k0 .. k1, na of them),
  * and with that contact set no contact force is negative and no free
  * candidate is inside the ground. That set is then the solution
  * (release_negative and check_free would change nothing: the same forces
  * and deflections, computed here by the same expressions), and the hub
  * force and contact length are summed as solve_lcp sums them, node by node
  * in candidate order. Returns 1 if solved, 0 if a check fails. */
-static int warm_verify(bs_tire *t, const int *A, int na, bs_tire_result *res)
+static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire_result *res)
 {
     const double *cdelta = t->cdelta, *rt = t->rtab + 2 * t->joff;
     const double Kd = t->Kd, kb = t->kb, rf = t->rf, dphi = t->dphi;
@@ -1217,7 +1222,10 @@ static int warm_verify(bs_tire *t, const int *A, int na, bs_tire_result *res)
         px = x_;                                                                                  \
         pz = z_;                                                                                  \
     } while (0)
-    const int k0 = A[0], k1 = A[na - 1];
+    if (A) {
+        k0 = A[0];
+        k1 = A[na - 1];
+    }
     if (k1 - k0 == na - 1) {
         /* one patch k0 .. k1: its inner nodes have both neighbours in contact */
         if (list_free_inside(t, k1, k0))
@@ -1266,8 +1274,12 @@ static int warm_verify(bs_tire *t, const int *A, int na, bs_tire_result *res)
     }
 #undef WARM_SUM
     int *prev_list = t->prev_list;
-    for (int a = 0; a < na; a++)
-        prev_list[a] = j0 + A[a];
+    if (A)
+        for (int a = 0; a < na; a++)
+            prev_list[a] = j0 + A[a];
+    else
+        for (int a = 0; a < na; a++)
+            prev_list[a] = j0 + k0 + a;
     t->nprev = na;
     t->na = na;
     t->afirst = k0;
@@ -1296,34 +1308,53 @@ static int warm_solve(bs_tire *t, const fan *f, bs_tire_result *res)
     /* the previous contact nodes among the candidates: positions, in order */
     const int j0 = cj[0], np = t->nprev;
     const int *pl = t->prev_list;
-    int *A = t->alist;
-    int na = 0, last = -1;
-    for (int k = 0; k < np; k++) {
-        int pos = pl[k] - j0;
-        if (pos < 0)
-            pos += n;
-        else if (pos >= nc)
-            pos -= n;
-        if (pos >= 0 && pos < nc) {
-            if (pos <= last)
-                return 0; /* not in order: gather sorts it out */
-            A[na++] = pos;
-            last = pos;
+    int *A = NULL;
+    int na = 0, k0 = 0, k1 = -1;
+    if (pl[np - 1] - pl[0] == np - 1) {
+        /* one run of nodes: its positions (shifted by a turn or not) */
+        int hits = 0;
+        for (int s = -n; s <= n; s += n) {
+            int lo = pl[0] - j0 + s, hi = lo + np - 1;
+            lo = lo > 0 ? lo : 0;
+            hi = hi < nc - 1 ? hi : nc - 1;
+            if (lo <= hi) {
+                hits++;
+                k0 = lo;
+                k1 = hi;
+            }
+        }
+        if (hits > 1)
+            return 0; /* wrapped round: gather sorts it out */
+        na = k1 - k0 + 1;
+    } else {
+        A = t->alist;
+        int last = -1;
+        for (int k = 0; k < np; k++) {
+            int pos = pl[k] - j0;
+            if (pos < 0)
+                pos += n;
+            else if (pos >= nc)
+                pos -= n;
+            if (pos >= 0 && pos < nc) {
+                if (pos <= last)
+                    return 0; /* not in order: gather sorts it out */
+                A[na++] = pos;
+                last = pos;
+            }
         }
     }
     if (na == 0)
         return 0;
-    const double rf = t->rf;
-    double *cdelta = t->cdelta;
-    for (int k = 0; k < nc; k++)
-        cdelta[k] = rf - cdelta[k];
     t->ncand = nc;
-    if (warm_verify(t, A, na, res))
+    if (warm_verify(t, A, na, k0, k1, res))
         return 1;
     unsigned char *cact = t->cact;
     memset(cact, 0, nc);
-    for (int a = 0; a < na; a++)
-        cact[A[a]] = 1;
+    if (A)
+        for (int a = 0; a < na; a++)
+            cact[A[a]] = 1;
+    else
+        memset(cact + k0, 1, na);
     link_contacts(t);
     return 2;
 }
@@ -1669,10 +1700,10 @@ static void fill_full(bs_tire *t)
         return;
     if (t->flat_pending)
         flat_materialize(t);
-    if (t->cact_stale) {
+    if (t->cact_stale) { /* warm_verify: consecutive candidates, prev_list the contact set */
         memset(t->cact, 0, t->ncand);
-        for (int a = 0; a < t->na; a++)
-            t->cact[t->alist[a]] = 1;
+        for (int a = 0; a < t->nprev; a++)
+            t->cact[t->prev_list[a] - t->cj[0]] = 1;
         t->cact_stale = 0;
     }
     const int n = t->n;
