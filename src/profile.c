@@ -140,6 +140,35 @@ size_t bs_profile_locate(const bs_profile *p, double xq)
     return lo == 0 ? 0 : lo - 1;
 }
 
+size_t bs_profile_locate_near(const bs_profile *p, double xq, size_t *hint)
+{
+    /* From the last answer: a few steps either way, else the search. The
+     * answer is the last index with x <= xq (0 if none), which the steps
+     * reach as the search does (x is non-decreasing). */
+    const double *x = p->x;
+    const size_t n = p->n;
+    size_t k = *hint;
+    if (k < n && !isnan(xq)) {
+        int steps = 0;
+        if (x[k] <= xq) {
+            while (k + 1 < n && x[k + 1] <= xq && steps < 8) {
+                k++;
+                steps++;
+            }
+            if (k + 1 == n || x[k + 1] > xq)
+                return *hint = k;
+        } else {
+            while (k > 0 && x[k] > xq && steps < 8) {
+                k--;
+                steps++;
+            }
+            if (x[k] <= xq || k == 0)
+                return *hint = k;
+        }
+    }
+    return *hint = bs_profile_locate(p, xq);
+}
+
 /* First index with x >= xq (n if none). */
 static size_t profile_lower_bound(const bs_profile *p, double xq)
 {
@@ -226,6 +255,13 @@ double bs_profile_height(const bs_profile *p, double xq)
 
 double bs_profile_height_max(const bs_profile *p, double x0, double x1)
 {
+    size_t h0 = SIZE_MAX, h1 = SIZE_MAX;
+    return bs_profile_height_max_near(p, x0, x1, &h0, &h1);
+}
+
+double bs_profile_height_max_near(const bs_profile *p, double x0, double x1, size_t *hint0,
+                                  size_t *hint1)
+{
     if (isnan(x0) || isnan(x1))
         return NAN;
     if (x1 < x0) {
@@ -246,7 +282,7 @@ double bs_profile_height_max(const bs_profile *p, double x0, double x1)
         h0 = Z[0];
         i = 0;
     } else {
-        size_t k = bs_profile_locate(p, x0);
+        size_t k = bs_profile_locate_near(p, x0, hint0);
         h0 = height_at(p, x0, k);
         i = k + 1;
         if (X[k] == x0)
@@ -257,7 +293,7 @@ double bs_profile_height_max(const bs_profile *p, double x0, double x1)
         h1 = Z[n - 1];
         j = n - 1;
     } else {
-        j = bs_profile_locate(p, x1);
+        j = bs_profile_locate_near(p, x1, hint1);
         h1 = height_at(p, x1, j);
     }
     double m = h0 > h1 ? h0 : h1;
@@ -439,6 +475,13 @@ int bs_profile_ray(const bs_profile *p, double x0, double z0, double ux, double 
 
 int bs_profile_flat_under(const bs_profile *p, double xl, double xr, double *zg)
 {
+    size_t h = SIZE_MAX;
+    return bs_profile_flat_under_near(p, xl, xr, zg, &h);
+}
+
+int bs_profile_flat_under_near(const bs_profile *p, double xl, double xr, double *zg,
+                               size_t *hint)
+{
     const double *X = p->x, *Z = p->z;
     size_t n = p->n;
     if (xr < X[0]) {
@@ -451,7 +494,7 @@ int bs_profile_flat_under(const bs_profile *p, double xl, double xr, double *zg)
     }
     /* vertices k0..k1 bound the window (the flat extensions continue the
      * end heights); it is level if they all share one height */
-    size_t k0 = xl < X[0] ? 0 : bs_profile_locate(p, xl);
+    size_t k0 = xl < X[0] ? 0 : bs_profile_locate_near(p, xl, hint);
     const double z0 = Z[k0];
     /* walk to the last vertex k1 (x < xr, then a face right at xr), giving
      * up at the first other height or past 16 vertices (not worth scanning:

@@ -28,6 +28,17 @@ struct bs_profile {
 /* Index of the last vertex with x <= xq (0 if xq < x[0]); binary search. */
 size_t bs_profile_locate(const bs_profile *p, double xq);
 
+/* bs_profile_locate from a hint: *hint holds the last answer (SIZE_MAX:
+ * none) and receives this one; the same answer, a few steps from the hint. */
+size_t bs_profile_locate_near(const bs_profile *p, double xq, size_t *hint);
+
+/* bs_profile_height_max and bs_profile_flat_under with hints for their
+ * searches (bs_profile_locate_near): the same answers. */
+double bs_profile_height_max_near(const bs_profile *p, double x0, double x1, size_t *hint0,
+                                  size_t *hint1);
+int bs_profile_flat_under_near(const bs_profile *p, double xl, double xr, double *zg,
+                               size_t *hint);
+
 /* 1 and *zg if [xl, xr] lies on one horizontal stretch (a level segment or
  * beyond an end) at height *zg; else 0. */
 int bs_profile_flat_under(const bs_profile *p, double xl, double xr, double *zg);

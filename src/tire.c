@@ -46,6 +46,7 @@
 #include <float.h>
 #include <limits.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -183,6 +184,11 @@ struct bs_tire {
     int flat_pending;    /* the last solve was flat and not yet materialised */
     int flat_J, flat_Jc; /* its contact half-width and candidate half-width */
     double flat_h;       /* its hub height above the ground, m */
+
+    /* The profile searches of the last solve (bs_profile_locate_near), and
+     * the profile they were on. */
+    const bs_profile *hint_p;
+    size_t hint[5];
 
     /* Last solve, for the per-node views. */
     double hx, hz;
@@ -1386,13 +1392,28 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
                             xh, zh);
     const double rf = t->rf;
     double zflat;
-    const int flat = bs_profile_flat_under(p, xh - rf, xh + rf, &zflat);
-    /* level ground under the whole tyre: the height under the hub is zflat */
-    double zg = flat ? zflat : bs_profile_height(p, xh);
-    if (!(zh > zg))
+    if (t->hint_p != p) {
+        t->hint_p = p;
+        for (int k = 0; k < 5; k++)
+            t->hint[k] = SIZE_MAX;
+    }
+    const int flat = bs_profile_flat_under_near(p, xh - rf, xh + rf, &zflat, &t->hint[0]);
+    double zmax = flat ? zflat : bs_profile_height_max_near(p, xh - rf, xh + rf, &t->hint[1],
+                                                            &t->hint[2]);
+    /* level ground under the whole tyre: the height under the hub is zflat;
+     * otherwise it is at most zmax, so well above zmax (beyond any rounding
+     * of the two) the hub is clear without asking */
+    if (!flat && !(zh > zmax + 1e-9 * (1 + fabs(zmax)))) {
+        double zg = bs_profile_height(p, xh);
+        if (!(zh > zg))
+            return bs_error_set(err, BS_EBOTTOM,
+                                "tyre bottomed out: the hub (x %.6g m, z %.6g m) is in the ground "
+                                "(height %.6g m there)", xh, zh, zg);
+    }
+    if (flat && !(zh > zflat))
         return bs_error_set(err, BS_EBOTTOM,
                             "tyre bottomed out: the hub (x %.6g m, z %.6g m) is in the ground "
-                            "(height %.6g m there)", xh, zh, zg);
+                            "(height %.6g m there)", xh, zh, zflat);
     if (flat) {
         bs_status st = flat_solve(t, rf - (zh - zflat), res, err);
         t->hx = xh;
@@ -1407,7 +1428,6 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     double xl = xh - rf, xr = xh + rf;
     /* Narrow the window: ground no higher than zmax enters the disk only
      * within sqrt(rf^2 - (zh - zmax)^2) of the hub. */
-    double zmax = bs_profile_height_max(p, xl, xr);
     if (zh - zmax > 0) {
         double hw = rf * rf - (zh - zmax) * (zh - zmax);
         hw = hw > 0 ? sqrt(hw) * (1 + 1e-12) + 1e-12 : 0.0;
@@ -1419,10 +1439,10 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         fan_segment(t, &f, xl - 1.0 - xh, Z[0] - zh, X[0] - xh, Z[0] - zh);
         k0 = 0;
     } else {
-        k0 = bs_profile_locate(p, xl);
+        k0 = bs_profile_locate_near(p, xl, &t->hint[3]);
     }
     /* segments k0..k1-1 between vertices whose x reaches into [xl, xr] */
-    size_t k1 = xr < X[n - 1] ? bs_profile_locate(p, xr) + 1 : n - 1;
+    size_t k1 = xr < X[n - 1] ? bs_profile_locate_near(p, xr, &t->hint[4]) + 1 : n - 1;
     if (k1 > n - 1)
         k1 = n - 1;
     fan_polyline(t, &f, X, Z, k0, k1, xh, zh);

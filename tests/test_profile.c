@@ -634,6 +634,55 @@ static void test_flat_under(void **state)
     bs_profile_free(p);
 }
 
+/* bs_profile_locate_near gives bs_profile_locate's answer from any hint
+ * (none, stale, out of range, near or far), on a profile with vertical
+ * faces (repeated x), at vertices and between them, and leaves that answer
+ * in the hint; the hinted height maximum and level test answer as the
+ * plain ones. */
+static void test_locate_near(void **state)
+{
+    (void)state;
+    enum { N = 500 };
+    static double x[N], z[N];
+    rng_seed(777);
+    double xc = 0.0;
+    for (size_t k = 0; k < N; k++) {
+        x[k] = xc;
+        z[k] = rng_uniform(0, 1) < 0.5 ? 0.0 : rng_uniform(-0.02, 0.08);
+        if (rng_uniform(0, 1) < 0.8)
+            xc += rng_uniform(0.001, 0.01); /* else the next vertex makes a face */
+    }
+    bs_error err;
+    bs_profile *p = bs_profile_create_polyline(x, z, N, &err);
+    assert_non_null(p);
+    size_t hint = SIZE_MAX, h0 = SIZE_MAX, h1 = SIZE_MAX, hf = SIZE_MAX;
+    double xq = 0.5 * xc;
+    for (int i = 0; i < 50000; i++) {
+        if (i % 7 == 0)
+            xq = rng_uniform(-0.1, xc + 0.1); /* a jump */
+        else if (i % 7 == 1)
+            xq = x[(size_t)rng_uniform(0, N)]; /* on a vertex */
+        else
+            xq += rng_uniform(-0.01, 0.01); /* a few vertices on */
+        if (i % 101 == 0)
+            hint = (size_t)rng_uniform(0, 2 * N); /* any hint, also out of range */
+        size_t want = bs_profile_locate(p, xq);
+        assert_int_equal(bs_profile_locate_near(p, xq, &hint), want);
+        assert_int_equal(hint, want);
+        double w = rng_uniform(0, 0.3);
+        double m0 = bs_profile_height_max(p, xq - w, xq + w);
+        double m1 = bs_profile_height_max_near(p, xq - w, xq + w, &h0, &h1);
+        assert_memory_equal(&m0, &m1, sizeof m0);
+        double za = NAN, zb = NAN;
+        int fa = bs_profile_flat_under(p, xq - w, xq + w, &za);
+        int fb = bs_profile_flat_under_near(p, xq - w, xq + w, &zb, &hf);
+        assert_int_equal(fa, fb);
+        if (fa)
+            assert_memory_equal(&za, &zb, sizeof za);
+    }
+    bs_profile_free(p);
+}
+
 static void test_height_max_random(void **state)
 {
     (void)state;
@@ -1039,6 +1088,7 @@ int main(void)
         cmocka_unit_test(test_height),
         cmocka_unit_test(test_height_max_random),
         cmocka_unit_test(test_flat_under),
+        cmocka_unit_test(test_locate_near),
         cmocka_unit_test(test_ray_random),
         cmocka_unit_test(test_ray_tyre_fan),
         cmocka_unit_test(test_ray_cases),
