@@ -975,11 +975,15 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
         }
         fan_segment(t, f, px, pz, qx, qz);
         /* q is inside the disk with its bracket in f->lj: run on */
-        double rmin2 = f->rmin2, cx = f->cx, cz = f->cz;
+        double rmin2 = f->rmin2;
+        /* the closest point found in this run: 2 v for vertex v, 2 k + 1
+         * inside segment k (its coordinates worked out after the run, by
+         * the same expressions) */
+        size_t best = SIZE_MAX;
         int j = f->lj, nc = f->nc, lastj = f->lastj;
         double pp = qx * qx + qz * qz;
-        /* rays j (c0, s0) and j + 1 (c1, s1), reloaded when j moves */
-        double c0 = rt[2 * j], s0 = rt[2 * j + 1], c1 = rt[2 * j + 2], s1 = rt[2 * j + 3];
+        /* ray j + 1 (c1, s1), reloaded when j moves */
+        double c1 = rt[2 * j + 2], s1 = rt[2 * j + 3];
         for (; k < k1; k++) {
             px = qx;
             pz = qz;
@@ -992,8 +996,7 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
             /* closest point: q, or inside the segment (p was seen already) */
             if (qq < rmin2) {
                 rmin2 = qq;
-                cx = qx;
-                cz = qz;
+                best = 2 * (k + 1);
             }
             double pw = px * wx + pz * wz;
             if (pw < 0) {
@@ -1001,10 +1004,8 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
                 if (pw > -ww) {
                     double num = pp * ww - pw * pw;
                     if (num < rmin2 * ww) {
-                        double sc = -pw / ww;
                         rmin2 = num / ww;
-                        cx = px + sc * wx;
-                        cz = pz + sc * wz;
+                        best = 2 * k + 1;
                     }
                 }
             }
@@ -1030,11 +1031,9 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
                         }
                     }
                 } while ((dv = qx * rt[2 * j + 2] + qz * rt[2 * j + 3]) >= 0);
-                c0 = rt[2 * j];
-                s0 = rt[2 * j + 1];
                 c1 = rt[2 * j + 2];
                 s1 = rt[2 * j + 3];
-            } else if ((dv = qx * c0 + qz * s0) <= 0) {
+            } else if ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) <= 0) {
                 f->nc = nc;
                 f->lastj = lastj;
                 if (dv < 0) {
@@ -1048,15 +1047,25 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
                     ray_hit(t, f, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
                 nc = f->nc;
                 lastj = f->lastj;
-                c0 = rt[2 * j];
-                s0 = rt[2 * j + 1];
                 c1 = rt[2 * j + 2];
                 s1 = rt[2 * j + 3];
             }
         }
         f->rmin2 = rmin2;
-        f->cx = cx;
-        f->cz = cz;
+        if (best != SIZE_MAX) {
+            const size_t v = best / 2;
+            if (best % 2 == 0) {
+                f->cx = X[v] - xh;
+                f->cz = Z[v] - zh;
+            } else {
+                double ax = X[v] - xh, az = Z[v] - zh;
+                double wx = (X[v + 1] - xh) - ax, wz = (Z[v + 1] - zh) - az;
+                double ww = wx * wx + wz * wz, pw = ax * wx + az * wz;
+                double sc = -pw / ww;
+                f->cx = ax + sc * wx;
+                f->cz = az + sc * wz;
+            }
+        }
         f->nc = nc;
         f->lastj = lastj;
         f->lj = j;
