@@ -927,10 +927,31 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
      * ray_side(j + 1, v) >= 0; going down, ray j is not past u and past v. */
     double dv = ray_side(t, j + 1, vx, vz);
     if (dv >= 0) {
+        /* ray_cross and ray_hit, the arrays in locals */
+        const double *rt = t->rtab + 2 * t->joff, rf = t->rf;
+        int *cj = t->cj;
+        double *cr = t->cr, *cd = t->cdelta;
+        int nc = f->nc, lastj = f->lastj;
         do {
             j++;
-            ray_cross(t, f, j, cpw, wx, wz);
-        } while ((dv = ray_side(t, j + 1, vx, vz)) >= 0);
+            double r = cpw / (rt[2 * j + 1] * wz + rt[2 * j] * wx);
+            if (r > 0 && r < rf) {
+                if (j > lastj) {
+                    cj[nc] = j;
+                    cr[nc] = r;
+                    cd[nc] = rf - r;
+                    nc++;
+                    lastj = j;
+                } else {
+                    f->nc = nc;
+                    fan_keep(t, f, j, r);
+                    nc = f->nc;
+                    lastj = f->lastj;
+                }
+            }
+        } while ((dv = vx * rt[2 * j + 2] + vz * rt[2 * j + 3]) >= 0);
+        f->nc = nc;
+        f->lastj = lastj;
     } else {
         while ((dv = ray_side(t, j, vx, vz)) < 0) {
             ray_cross(t, f, j, cpw, wx, wz);
