@@ -1272,7 +1272,7 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
         cg[k0] = g;
         WARM_SUM(k0, g);
         if (na > 1) {
-            double dl = cdelta[k0], da = cdelta[k0 + 1];
+            double dl = cdelta[k0], da = cdelta[k0 + 1], pzn = -pz;
             for (int k = k0 + 1; k < k1; k++) {
                 const double dr = cdelta[k + 1];
                 g = Kd * da - kb * (dl + dr);
@@ -1282,14 +1282,18 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
                 const double c = rt[2 * (j0 + k)], s = rt[2 * (j0 + k) + 1];
                 sx += g * s;
                 sz += g * c;
+                /* z = -r c and the previous pz are negated together: the
+                 * difference changes sign only, its square not at all */
                 double r = rf - da;
-                double x = r * s, z = -r * c;
-                clen += sqrt((x - px) * (x - px) + (z - pz) * (z - pz));
+                double x = r * s, zn = r * c;
+                clen += sqrt((x - px) * (x - px) + (pzn - zn) * (pzn - zn));
                 px = x;
-                pz = z;
+                pzn = zn;
                 dl = da;
                 da = dr;
             }
+            if (k1 > k0 + 1)
+                pz = -pzn;
             kprev = k1 - 1;
             g = list_force(t, k1, k1 - 1, k0);
             if (g < 0)
