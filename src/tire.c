@@ -1195,15 +1195,17 @@ static inline double list_force(const bs_tire *t, int k, int kp, int kn)
     return t->Kd * da - t->kb * (dleft + dright);
 }
 
-/* Whether a free candidate of the listed candidates between the contact
- * positions k and kn (cyclically) is inside the ground: check_free's test. */
+/* The position of a free candidate of the listed candidates between the
+ * contact positions k and kn (cyclically) inside the ground (check_free's
+ * test), -1 if none: the nearest to k past it, else (round the turn) the
+ * nearest to kn before it. */
 static int list_free_inside(const bs_tire *t, int k, int kn)
 {
     const int n = t->n, nc = t->ncand;
     const double *cdelta = t->cdelta, *qp = t->qpow, *om = t->omq;
     const int m = kn - k - 1 + (kn <= k ? n : 0);
     if (m == 0)
-        return 0;
+        return -1;
     const double a = cdelta[k], b = cdelta[kn];
     const double inv = 1.0 / om[2 * m + 2];
     const int fend = kn > k ? kn : nc;
@@ -1211,16 +1213,16 @@ static int list_free_inside(const bs_tire *t, int k, int kn)
         const int p = f - k;
         double dk = (a * qp[p] * om[2 * (m + 1 - p)] + b * qp[m + 1 - p] * om[2 * p]) * inv;
         if (dk < cdelta[f])
-            return 1;
+            return f;
     }
     if (kn <= k)
-        for (int f = 0; f < kn; f++) {
+        for (int f = kn - 1; f >= 0; f--) {
             const int p = f - k + n;
             double dk = (a * qp[p] * om[2 * (m + 1 - p)] + b * qp[m + 1 - p] * om[2 * p]) * inv;
             if (dk < cdelta[f])
-                return 1;
+                return f;
         }
-    return 0;
+    return -1;
 }
 
 /* The warm start's common case, checked in one pass: the candidates are
@@ -1233,6 +1235,11 @@ static int list_free_inside(const bs_tire *t, int k, int kn)
  * and deflections, computed here by the same expressions), and the hub
  * force and contact length are summed as solve_lcp sums them, node by node
  * in candidate order. Returns 1 if solved, 0 if a check fails. */
+/* warm_verify's answers: solved, or why not (for one patch, the next contact
+ * set to try: a neighbour inside the ground joins, an end node with a
+ * negative force leaves), or 0 (some other check failed). */
+enum { WARM_FAIL, WARM_OK, WARM_GROW_RIGHT, WARM_GROW_LEFT, WARM_SHRINK_LEFT, WARM_SHRINK_RIGHT };
+
 static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire_result *res)
 {
     const double *cdelta = t->cdelta, *rt = t->rtab + 2 * t->joff;
@@ -1264,11 +1271,12 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
     }
     if (k1 - k0 == na - 1) {
         /* one patch k0 .. k1: its inner nodes have both neighbours in contact */
-        if (list_free_inside(t, k1, k0))
-            return 0;
+        const int fin = list_free_inside(t, k1, k0);
+        if (fin >= 0) /* a neighbour of the patch inside the ground: it joins */
+            return fin == k1 + 1 ? WARM_GROW_RIGHT : (fin == k0 - 1 ? WARM_GROW_LEFT : 0);
         double g = list_force(t, k0, k1, na > 1 ? k0 + 1 : k0);
-        if (g < 0)
-            return 0;
+        if (g < 0) /* the patch's first node pulls: it leaves */
+            return na > 1 ? WARM_SHRINK_LEFT : 0;
         cg[k0] = g;
         WARM_SUM(k0, g);
         if (na > 1) {
@@ -1296,8 +1304,8 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
                 pz = -pzn;
             kprev = k1 - 1;
             g = list_force(t, k1, k1 - 1, k0);
-            if (g < 0)
-                return 0;
+            if (g < 0) /* the patch's last node pulls: it leaves */
+                return WARM_SHRINK_RIGHT;
             cg[k1] = g;
             WARM_SUM(k1, g);
         }
@@ -1306,7 +1314,7 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
             const int k = A[a];
             const int kn = A[a + 1 < na ? a + 1 : 0], kp = A[a > 0 ? a - 1 : na - 1];
             const double g = list_force(t, k, kp, kn);
-            if (g < 0 || list_free_inside(t, k, kn))
+            if (g < 0 || list_free_inside(t, k, kn) >= 0)
                 return 0;
             cg[k] = g;
             WARM_SUM(k, g);
@@ -1332,7 +1340,7 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
     res->cold = 0;
     res->flat = 0;
     t->full_valid = 0;
-    return 1;
+    return WARM_OK;
 }
 
 /* The warm start from the walk's list (warm_verify). Returns 0 if it does
@@ -1386,8 +1394,29 @@ static int warm_solve(bs_tire *t, const fan *f, bs_tire_result *res)
     if (na == 0)
         return 0;
     t->ncand = nc;
-    if (warm_verify(t, A, na, k0, k1, res))
-        return 1;
+    /* One patch: a neighbour that enters the ground joins it, an end node
+     * that pulls leaves it, and the set is checked again, a few times at
+     * most. Whatever the steps, a set that passes every check is the
+     * unique solution; if none does, the rounds of solve_lcp start from
+     * the warm set as before. */
+    int a0 = k0, a1 = k1;
+    for (int round = 1;; round++) {
+        int why = warm_verify(t, A, A ? na : a1 - a0 + 1, a0, a1, res);
+        if (why == WARM_OK) {
+            res->iterations = round;
+            return 1;
+        }
+        if (A || why == WARM_FAIL || round >= WARM_MAX_PASSES)
+            break;
+        if (why == WARM_GROW_RIGHT)
+            a1++;
+        else if (why == WARM_GROW_LEFT)
+            a0--;
+        else if (why == WARM_SHRINK_LEFT)
+            a0++;
+        else
+            a1--;
+    }
     unsigned char *cact = t->cact;
     memset(cact, 0, nc);
     if (A)

@@ -277,8 +277,8 @@ static void test_warm_cold(void **state)
 /* Warm-started solves equal cold ones bit for bit: the contact set both
  * reach is the unique solution, and its forces and sums come from the same
  * expressions in the same order, whichever path (the one-pass check of the
- * previous contact set, the release/grow rounds, the cold algorithm) found
- * it. Traverses with the hub height moving (so contact sets grow and
+ * previous contact set, that patch grown or shrunk by its end nodes and
+ * checked again, the release/grow rounds, the cold algorithm) found it. Traverses with the hub height moving (so contact sets grow and
  * shrink) over a step up, a step down, a ramp, a cleat with vertical faces
  * (two patches) and the paper's bump, at N = 360 and 2880; the per-node
  * views (deflections, forces, contact flags) too, every 17th solve. */
@@ -298,7 +298,7 @@ static void test_warm_equals_cold(void **state)
         bs_tire *c = make_tire(nodes[q], -1, -1);
         bs_tire_set_warm_start(c, 0);
         const int n = nodes[q];
-        int solves = 0, one_pass = 0, views = 0;
+        int solves = 0, warm = 0, rounds = 0, views = 0;
         for (int k = 0; k < 5; k++) {
             const double step = q == 0 ? 0.0011 : 0.0043;
             for (double x = -0.45; x < 1.35; x += step) {
@@ -325,12 +325,15 @@ static void test_warm_equals_cold(void **state)
                 }
                 if (!a.flat) {
                     solves++;
-                    one_pass += !a.cold && a.iterations == 1;
+                    warm += !a.cold;
+                    rounds += !a.cold && a.iterations > 1;
                 }
             }
         }
         assert_true(solves > (q == 0 ? 3000 : 700));
-        assert_true(one_pass > solves / 4); /* the warm start's one pass was exercised */
+        /* the warm start was exercised, also where the contact set changes */
+        assert_true(warm > solves / 2);
+        assert_true(rounds > 100);
         bs_tire_free(w);
         bs_tire_free(c);
     }
