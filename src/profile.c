@@ -95,6 +95,16 @@ bs_profile *bs_profile_create_polyline(const double *x, const double *z, size_t 
     }
     memcpy(p->x, x, n * sizeof *x);
     memcpy(p->z, z, n * sizeof *z);
+    p->xz = malloc(2 * n * sizeof *p->xz);
+    if (!p->xz) {
+        bs_profile_free(p);
+        bs_error_set(err, BS_ENOMEM, "profile: out of memory for %zu vertices", n);
+        return NULL;
+    }
+    for (size_t k = 0; k < n; k++) {
+        p->xz[2 * k] = x[k];
+        p->xz[2 * k + 1] = z[k];
+    }
     if (profile_build_blocks(p) != 0) {
         bs_profile_free(p);
         bs_error_set(err, BS_ENOMEM, "profile: out of memory for %zu vertices", n);
@@ -113,6 +123,7 @@ void bs_profile_free(bs_profile *p)
     free(p->block_tree);
     free(p->block_pre);
     free(p->block_suf);
+    free(p->xz);
     free(p);
 }
 

@@ -23,6 +23,9 @@ struct bs_profile {
      * (owned, n values each), so the partial blocks at a range's ends cost
      * one read each. */
     double *block_pre, *block_suf;
+    /* The vertices again as pairs x_k, z_k at xz[2 k], xz[2 k + 1] (owned,
+     * 2 n values): the tyre's ray walk loads a vertex in one go. */
+    double *xz;
 };
 
 /* Index of the last vertex with x <= xq (0 if xq < x[0]); binary search. */

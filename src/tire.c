@@ -772,6 +772,17 @@ static inline double atan2_fast(double y, double x)
     return y < 0 ? -r : r;
 }
 
+/* Two doubles in one register (GCC and Clang vector extensions): x86-64's
+ * SSE2 works on both at once with the scalar operations' IEEE rounding. */
+typedef double v2d __attribute__((vector_size(16)));
+
+static inline v2d v2d_load(const double *a)
+{
+    v2d v;
+    memcpy(&v, a, sizeof v);
+    return v;
+}
+
 typedef struct fan {
     double rmin2;     /* squared closest distance of the ground to the hub (inside the disk) */
     double cx, cz;    /* closest ground point relative to the hub */
@@ -932,9 +943,13 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
         int *cj = t->cj;
         double *cr = t->cr, *cd = t->cdelta;
         int nc = f->nc, lastj = f->lastj;
+        /* in pairs (v2d, as the run): the same values */
+        const v2d w = {wx, wz}, v = {vx, vz};
+        v2d rj = v2d_load(rt + 2 * j + 2), d;
         do {
             j++;
-            double r = cpw / (rt[2 * j + 1] * wz + rt[2 * j] * wx);
+            const v2d ce = w * rj; /* (c wx, s wz) of ray j */
+            double r = cpw / (ce[1] + ce[0]);
             if (r > 0 && r < rf) {
                 if (j > lastj) {
                     cj[nc] = j;
@@ -949,7 +964,9 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
                     lastj = f->lastj;
                 }
             }
-        } while ((dv = vx * rt[2 * j + 2] + vz * rt[2 * j + 3]) >= 0);
+            rj = v2d_load(rt + 2 * j + 2);
+            d = v * rj;
+        } while ((dv = d[0] + d[1]) >= 0);
         f->nc = nc;
         f->lastj = lastj;
     } else {
@@ -968,11 +985,12 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
     }
 }
 
-/* Segments k0 .. k1 - 1 of the polyline (X, Z), the hub at (xh, zh). A run
+/* Segments k0 .. k1 - 1 of the polyline (X, Z; XZ the same as pairs), the
+ * hub at (xh, zh). A run
  * of segments inside the disk, continuing one another, takes the short path:
  * the closest-point test and the ray walk, no clipping, no angle. */
-static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, size_t k0,
-                         size_t k1, double xh, double zh)
+static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
+                         const double *XZ, size_t k0, size_t k1, double xh, double zh)
 {
     const double rf = t->rf, rf2 = rf * rf;
     const double *rt = t->rtab + 2 * t->joff; /* rt[2 j] = cos, rt[2 j + 1] = sin of ray j */
@@ -1003,25 +1021,31 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
         size_t best = SIZE_MAX;
         int j = f->lj, nc = f->nc, lastj = f->lastj;
         double pp = qx * qx + qz * qz;
-        /* ray j + 1 (c1, s1), reloaded when j moves */
-        double c1 = rt[2 * j + 2], s1 = rt[2 * j + 3];
+        /* The run with (x, z) pairs in one register (v2d): each pair of
+         * products is rounded as the scalar products are, and each sum of
+         * two is the same sum, so every value is the scalar one bit for bit. */
+        const v2d hub = {xh, zh};
+        v2d vq = {qx, qz}, vp;
+        /* ray j + 1 (c, s), reloaded when j moves */
+        v2d r1 = v2d_load(rt + 2 * j + 2);
         for (; k < k1; k++) {
-            px = qx;
-            pz = qz;
-            qx = X[k + 1] - xh;
-            qz = Z[k + 1] - zh;
-            double qq = qx * qx + qz * qz;
+            vp = vq;
+            vq = v2d_load(XZ + 2 * (k + 1)) - hub;
+            const v2d q2v = vq * vq;
+            double qq = q2v[0] + q2v[1];
             if (!(qq <= rf2))
                 break;
-            double wx = qx - px, wz = qz - pz;
+            const v2d w = vq - vp;
             /* closest point: q, or inside the segment (p was seen already) */
             if (qq < rmin2) {
                 rmin2 = qq;
                 best = 2 * (k + 1);
             }
-            double pw = px * wx + pz * wz;
+            const v2d pwv = vp * w;
+            double pw = pwv[0] + pwv[1];
             if (pw < 0) {
-                double ww = wx * wx + wz * wz;
+                const v2d wwv = w * w;
+                double ww = wwv[0] + wwv[1];
                 if (pw > -ww) {
                     double num = pp * ww - pw * pw;
                     if (num < rmin2 * ww) {
@@ -1031,12 +1055,17 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
                 }
             }
             pp = qq;
-            double dv = qx * c1 + qz * s1;
+            v2d dvv = vq * r1;
+            double dv = dvv[0] + dvv[1];
             if (dv >= 0) {
-                const double cpw = px * wz - pz * wx;
+                /* cpw = px wz - pz wx */
+                const v2d cp = vp * (v2d){w[1], w[0]};
+                const double cpw = cp[0] - cp[1];
                 do {
                     j++;
-                    double r = cpw / (rt[2 * j + 1] * wz + rt[2 * j] * wx);
+                    /* cross(e_j, w) = s wz + c wx, with r1 = (c, s) of ray j */
+                    const v2d ce = w * r1;
+                    double r = cpw / (ce[1] + ce[0]);
                     if (r > 0 && r < rf) {
                         if (j > lastj) { /* ray_hit's list, inline */
                             cj[nc] = j;
@@ -1051,27 +1080,39 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
                             lastj = f->lastj;
                         }
                     }
-                } while ((dv = qx * rt[2 * j + 2] + qz * rt[2 * j + 3]) >= 0);
-                c1 = rt[2 * j + 2];
-                s1 = rt[2 * j + 3];
-            } else if ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) <= 0) {
-                f->nc = nc;
-                f->lastj = lastj;
-                if (dv < 0) {
-                    const double cpw = px * wz - pz * wx;
-                    do {
-                        ray_cross(t, f, j, cpw, wx, wz);
-                        j--;
-                    } while ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) < 0);
+                    r1 = v2d_load(rt + 2 * j + 2);
+                    dvv = vq * r1;
+                } while ((dv = dvv[0] + dvv[1]) >= 0);
+            } else {
+                const v2d r0 = v2d_load(rt + 2 * j);
+                const v2d d0 = vq * r0;
+                if ((dv = d0[0] + d0[1]) <= 0) {
+                    qx = vq[0];
+                    qz = vq[1];
+                    px = vp[0];
+                    pz = vp[1];
+                    const double wx = w[0], wz = w[1];
+                    f->nc = nc;
+                    f->lastj = lastj;
+                    if (dv < 0) {
+                        const double cpw = px * wz - pz * wx;
+                        do {
+                            ray_cross(t, f, j, cpw, wx, wz);
+                            j--;
+                        } while ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) < 0);
+                    }
+                    if (dv == 0) /* q exactly on ray j */
+                        ray_hit(t, f, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
+                    nc = f->nc;
+                    lastj = f->lastj;
+                    r1 = v2d_load(rt + 2 * j + 2);
                 }
-                if (dv == 0) /* q exactly on ray j */
-                    ray_hit(t, f, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
-                nc = f->nc;
-                lastj = f->lastj;
-                c1 = rt[2 * j + 2];
-                s1 = rt[2 * j + 3];
             }
         }
+        px = vp[0];
+        pz = vp[1];
+        qx = vq[0];
+        qz = vq[1];
         f->rmin2 = rmin2;
         if (best != SIZE_MAX) {
             const size_t v = best / 2;
@@ -1280,28 +1321,30 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
         cg[k0] = g;
         WARM_SUM(k0, g);
         if (na > 1) {
-            double dl = cdelta[k0], da = cdelta[k0 + 1], pzn = -pz;
+            double dl = cdelta[k0], da = cdelta[k0 + 1];
+            /* in pairs (v2d): (sz, sx) += g (c, s) lane by lane; (-z, x) =
+             * r (c, s), and -z and the previous -pz differ only in sign from
+             * z - pz, so the square is the same */
+            v2d scx = {sz, sx}, pnx = {-pz, px};
             for (int k = k0 + 1; k < k1; k++) {
                 const double dr = cdelta[k + 1];
                 g = Kd * da - kb * (dl + dr);
                 if (g < 0)
                     return 0;
                 cg[k] = g;
-                const double c = rt[2 * (j0 + k)], s = rt[2 * (j0 + k) + 1];
-                sx += g * s;
-                sz += g * c;
-                /* z = -r c and the previous pz are negated together: the
-                 * difference changes sign only, its square not at all */
-                double r = rf - da;
-                double x = r * s, zn = r * c;
-                clen += sqrt((x - px) * (x - px) + (pzn - zn) * (pzn - zn));
-                px = x;
-                pzn = zn;
+                const v2d cs = v2d_load(rt + 2 * (j0 + k));
+                scx += g * cs;
+                const v2d nx = (rf - da) * cs;
+                const v2d dd = (nx - pnx) * (nx - pnx);
+                clen += sqrt(dd[1] + dd[0]);
+                pnx = nx;
                 dl = da;
                 da = dr;
             }
-            if (k1 > k0 + 1)
-                pz = -pzn;
+            sz = scx[0];
+            sx = scx[1];
+            pz = -pnx[0];
+            px = pnx[1];
             kprev = k1 - 1;
             g = list_force(t, k1, k1 - 1, k0);
             if (g < 0) /* the patch's last node pulls: it leaves */
@@ -1508,7 +1551,7 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     size_t k1 = xr < X[n - 1] ? bs_profile_locate_near(p, xr, &t->hint[4]) + 1 : n - 1;
     if (k1 > n - 1)
         k1 = n - 1;
-    fan_polyline(t, &f, X, Z, k0, k1, xh, zh);
+    fan_polyline(t, &f, X, Z, p->xz, k0, k1, xh, zh);
     if (xr > X[n - 1])
         fan_segment(t, &f, X[n - 1] - xh, Z[n - 1] - zh, xr + 1.0 - xh, Z[n - 1] - zh);
     t->hx = xh;
