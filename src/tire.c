@@ -10,7 +10,13 @@
  *    ray-segment intersection gives a distance, and the smallest over all
  *    segments is rho_i, the first crossing. delta_i = r_f - rho_i > 0 marks
  *    a candidate. Segments outside the disk cost one distance test; a
- *    segment that passes no ray costs no division.
+ *    segment that passes no ray costs no division. While the rays come one
+ *    after another in increasing index (a ground whose angle seen from the
+ *    hub only grows, as over a smooth bump), each is crossed once and the
+ *    crossings are listed as they come; otherwise the smallest distance
+ *    per node is kept and the candidates gathered from it. The walk's
+ *    hot loops hold (x, z) pairs in one register (v2d), each lane rounded
+ *    as the scalar code.
  * 2. The complementarity problem. K = K1 I + k_b L is tridiagonal and
  *    cyclic, so for a given contact set A the free nodes form arcs between
  *    contact nodes, and on an arc of m free nodes with end values a and b
@@ -34,10 +40,17 @@
  *    release. A contact force depends only on the two neighbouring contact
  *    nodes, so a release recomputes two forces (a worklist over a linked
  *    list of the contact nodes): linear in the candidates. Warm: start from
- *    the previous contact set; each round releases negative forces as above
- *    and puts free candidates inside the ground in contact; after a few
- *    rounds without success fall back to the cold algorithm. Both end at
- *    the same unique solution.
+ *    the previous contact set. On listed candidates it is first checked in
+ *    one pass (warm_verify: every force and every free candidate, and the
+ *    hub force summed on the way); a single patch whose end neighbour is
+ *    inside the ground, or whose end node pulls, grows or shrinks by that
+ *    node and is checked again. Otherwise each round releases negative
+ *    forces as above and puts free candidates inside the ground in contact;
+ *    after a few rounds without success fall back to the cold algorithm.
+ *    A set that passes every check is the unique solution, and its forces
+ *    and sums are computed by the same expressions in the same order
+ *    whichever way it was found, so warm and cold solves agree bit for
+ *    bit.
  *
  * Per-node arrays (d, delta, g, contact) are filled only when asked for.
  */
