@@ -10,7 +10,13 @@
  *    ray-segment intersection gives a distance, and the smallest over all
  *    segments is rho_i, the first crossing. delta_i = r_f - rho_i > 0 marks
  *    a candidate. Segments outside the disk cost one distance test; a
- *    segment that passes no ray costs no division.
+ *    segment that passes no ray costs no division. While the rays come one
+ *    after another in increasing index (a ground whose angle seen from the
+ *    hub only grows, as over a smooth bump), each is crossed once and the
+ *    crossings are listed as they come; otherwise the smallest distance
+ *    per node is kept and the candidates gathered from it. The walk's
+ *    hot loops hold (x, z) pairs in one register (v2d), each lane rounded
+ *    as the scalar code.
  * 2. The complementarity problem. K = K1 I + k_b L is tridiagonal and
  *    cyclic, so for a given contact set A the free nodes form arcs between
  *    contact nodes, and on an arc of m free nodes with end values a and b
@@ -34,10 +40,17 @@
  *    release. A contact force depends only on the two neighbouring contact
  *    nodes, so a release recomputes two forces (a worklist over a linked
  *    list of the contact nodes): linear in the candidates. Warm: start from
- *    the previous contact set; each round releases negative forces as above
- *    and puts free candidates inside the ground in contact; after a few
- *    rounds without success fall back to the cold algorithm. Both end at
- *    the same unique solution.
+ *    the previous contact set. On listed candidates it is first checked in
+ *    one pass (warm_verify: every force and every free candidate, and the
+ *    hub force summed on the way); a single patch whose end neighbour is
+ *    inside the ground, or whose end node pulls, grows or shrinks by that
+ *    node and is checked again. Otherwise each round releases negative
+ *    forces as above and puts free candidates inside the ground in contact;
+ *    after a few rounds without success fall back to the cold algorithm.
+ *    A set that passes every check is the unique solution, and its forces
+ *    and sums are computed by the same expressions in the same order
+ *    whichever way it was found, so warm and cold solves agree bit for
+ *    bit.
  *
  * Per-node arrays (d, delta, g, contact) are filled only when asked for.
  */
@@ -46,6 +59,7 @@
 #include <float.h>
 #include <limits.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -149,6 +163,7 @@ struct bs_tire {
      * (node i = j mod n); j in (-n/2 - 1, n/2 + 1). */
     int ncand;
     int *cj;            /* signed node index */
+    double *cr;         /* m, the walk's listed distances (fan) */
     double *cdelta;     /* m, delta */
     double *cg;         /* N, contact force (0 if free) */
     double *cd;         /* m, deflection at the candidate */
@@ -161,11 +176,15 @@ struct bs_tire {
     double *arc_end;    /* arc_end[m] = S(m)/S(m+1): an arc end's weight at its own side */
     double *arc_far;    /* arc_far[m] = S(1)/S(m+1): the far end's weight, m = 1..n-1 */
 
-    /* Warm start: contact flags of the previous solve, per node. */
+    /* Warm start: the contact nodes of the previous solve, their signed
+     * indices j in increasing order (prev_list, nprev of them); prev is
+     * scratch, zero between solves (prev_mark). */
     unsigned char *prev;
     int *prev_list;
     int nprev;
     int warm;
+    int cact_stale;      /* cact not written by the last solve (warm_verify): fill_full
+                            rebuilds it from prev_list */
 
     /* Flat road (design §2: the answer depends on the deflection alone).
      * Over a contact run |j| <= J on flat ground, delta_j = rf - h / c_j, so
@@ -178,6 +197,11 @@ struct bs_tire {
     int flat_pending;    /* the last solve was flat and not yet materialised */
     int flat_J, flat_Jc; /* its contact half-width and candidate half-width */
     double flat_h;       /* its hub height above the ground, m */
+
+    /* The profile searches of the last solve (bs_profile_locate_near), and
+     * the profile they were on. */
+    const bs_profile *hint_p;
+    size_t hint[5];
 
     /* Last solve, for the per-node views. */
     double hx, hz;
@@ -223,8 +247,10 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->joff = n / 2 + 4;
     t->rtab = malloc(2 * (2 * (size_t)t->joff + 1) * sizeof *t->rtab);
     t->jnode = malloc((2 * (size_t)t->joff + 1) * sizeof *t->jnode);
-    t->cj = malloc(n * sizeof *t->cj);
-    t->cdelta = malloc(n * sizeof *t->cdelta);
+    /* the walk lists its crossings in cj, cdelta: at most one per ray index */
+    t->cj = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cj);
+    t->cdelta = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cdelta);
+    t->cr = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cr);
     t->cg = malloc(n * sizeof *t->cg);
     t->cd = malloc(n * sizeof *t->cd);
     t->cact = malloc(n * sizeof *t->cact);
@@ -247,7 +273,7 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->fc0 = malloc((t->flat_jmax + 1) * sizeof *t->fc0);
     t->fp = malloc((t->flat_jmax + 1) * sizeof *t->fp);
     t->fq = malloc((t->flat_jmax + 1) * sizeof *t->fq);
-    if (!t->rtab || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->rho || !t->cj || !t->cdelta ||
+    if (!t->rtab || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->rho || !t->cj || !t->cdelta || !t->cr ||
         !t->cg || !t->cd || !t->cact || !t->alist || !t->cprev || !t->cnext || !t->wstack ||
         !t->arc_end || !t->arc_far || !t->prev || !t->prev_list || !t->d ||
         !t->delta || !t->g || !t->contact || !t->wlist) {
@@ -333,6 +359,7 @@ void bs_tire_free(bs_tire *t)
     free(t->jnode);
     free(t->cj);
     free(t->cdelta);
+    free(t->cr);
     free(t->cg);
     free(t->cd);
     free(t->cact);
@@ -366,8 +393,6 @@ void bs_tire_reset(bs_tire *t)
         flat_materialize(t);
     t->flat_warm_J = -1;
     t->flat_warm_Jc = -1;
-    for (int k = 0; k < t->nprev; k++)
-        t->prev[t->prev_list[k]] = 0;
     t->nprev = 0;
 }
 
@@ -382,6 +407,14 @@ void bs_tire_set_warm_start(bs_tire *t, int on)
 static inline int node_of(const bs_tire *t, int j)
 {
     return j < 0 ? j + t->n : (j >= t->n ? j - t->n : j);
+}
+
+/* Flags the previous contact nodes in prev (v = 1) or clears them (v = 0). */
+static void prev_mark(bs_tire *t, unsigned char v)
+{
+    const int *jnode = t->jnode + t->joff;
+    for (int k = 0; k < t->nprev; k++)
+        t->prev[jnode[t->prev_list[k]]] = v;
 }
 
 static inline int floor_int(double v)
@@ -694,11 +727,7 @@ static void solve_lcp(bs_tire *t, bs_tire_result *res, int linked)
     }
     /* Remember the contact set; sum the hub force (in candidate order).
      * The arrays in locals, as in gather. */
-    unsigned char *prev = t->prev;
-    int *prev_list = t->prev_list, nprev = t->nprev;
-    for (int k = 0; k < nprev; k++)
-        prev[prev_list[k]] = 0;
-    nprev = 0;
+    int *prev_list = t->prev_list, nprev = 0;
     double sx = 0.0, sz = 0.0;
     double clen = 0.0;
     double px = 0, pz = 0; /* ground point of the previous contact node */
@@ -710,8 +739,7 @@ static void solve_lcp(bs_tire *t, bs_tire_result *res, int linked)
         int k = afirst, kprev = -2;
         do {
             int i = jnode[cj[k]];
-            prev[i] = 1;
-            prev_list[nprev++] = i;
+            prev_list[nprev++] = cj[k];
             double g = cg[k];
             sx += g * sn[i];
             sz += g * cs[i];
@@ -736,6 +764,7 @@ static void solve_lcp(bs_tire *t, bs_tire_result *res, int linked)
     res->cold = cold;
     res->flat = 0;
     t->full_valid = 0;
+    t->cact_stale = 0;
 }
 
 /* ------------------------------------------------------ ground distances */
@@ -756,12 +785,30 @@ static inline double atan2_fast(double y, double x)
     return y < 0 ? -r : r;
 }
 
+/* Two doubles in one register (GCC and Clang vector extensions): x86-64's
+ * SSE2 works on both at once with the scalar operations' IEEE rounding. */
+typedef double v2d __attribute__((vector_size(16)));
+
+static inline v2d v2d_load(const double *a)
+{
+    v2d v;
+    memcpy(&v, a, sizeof v);
+    return v;
+}
+
 typedef struct fan {
-    int jmin, jmax;   /* signed node range touched */
     double rmin2;     /* squared closest distance of the ground to the hub (inside the disk) */
     double cx, cz;    /* closest ground point relative to the hub */
     double lx, lz;    /* end of the last segment, if it was inside the disk */
     int lj;           /* its ray bracket (ray_bracket) */
+    /* The accepted crossings (0 < r < rf). While they come in increasing ray
+     * index (mono), each ray is crossed once and they are listed in walk
+     * order: the ray in t->cj, the distance in t->cdelta (gather turns it
+     * into delta), nc of them, the last ray lastj. Otherwise (a ray crossed
+     * again, the walk turning back in angle) the smallest distance per node
+     * is kept in t->rho over the rays jmin..jmax, and lastj = INT_MAX. */
+    int mono, nc, lastj;
+    int jmin, jmax;
 } fan;
 
 /* sin(theta_p - theta_j) |p| for the point p = (x, z) relative to the hub and
@@ -785,27 +832,60 @@ static int ray_bracket(const bs_tire *t, double x, double z)
     return j;
 }
 
-/* Ray j meets the ground at distance r: keep the first crossing. */
-static inline void ray_hit(bs_tire *t, int j, double r)
+/* The smallest distance per node in rho (the crossings out of order). */
+static inline void rho_keep(bs_tire *t, fan *f, int j, double r)
 {
     int i = t->jnode[j + t->joff];
-    if (r > 0 && r < t->rho[i])
+    if (r < t->rho[i])
         t->rho[i] = r;
+    if (j < f->jmin)
+        f->jmin = j;
+    if (j > f->jmax)
+        f->jmax = j;
+}
+
+/* An accepted crossing (0 < r < rf) of ray j that does not continue the
+ * list (j <= lastj): the listed crossings move to rho, and so do all later
+ * ones. */
+static void fan_keep(bs_tire *t, fan *f, int j, double r)
+{
+    if (f->mono) {
+        f->mono = 0;
+        f->lastj = INT_MAX;
+        f->jmin = INT_MAX;
+        f->jmax = INT_MIN;
+        for (int k = 0; k < f->nc; k++)
+            rho_keep(t, f, t->cj[k], t->cr[k]);
+        f->nc = 0;
+    }
+    rho_keep(t, f, j, r);
+}
+
+/* Ray j meets the ground at distance r: keep the first crossing. */
+static inline void ray_hit(bs_tire *t, fan *f, int j, double r)
+{
+    if (!(r > 0 && r < t->rf))
+        return;
+    if (j > f->lastj) {
+        t->cj[f->nc] = j;
+        t->cr[f->nc] = r;
+        t->cdelta[f->nc] = t->rf - r;
+        f->nc++;
+        f->lastj = j;
+    } else {
+        fan_keep(t, f, j, r);
+    }
 }
 
 /* Ray j crosses the line through p with direction w (the walk has found
  * the crossing inside the segment): r = cross(p, w) / cross(e_j, w), with
- * cpw = cross(p, w) = px wz - pz wx. */
-static inline void ray_cross(bs_tire *t, int j, double cpw, double wx, double wz)
+ * cpw = cross(p, w) = px wz - pz wx. A ray parallel to the line (cross(e_j,
+ * w) = 0) gives an infinite or NaN r, which ray_hit refuses. */
+static inline void ray_cross(bs_tire *t, fan *f, int j, double cpw, double wx, double wz)
 {
     const double *rt = t->rtab + 2 * (j + t->joff);
     double cew = rt[1] * wz + rt[0] * wx; /* e = (sin, -cos) */
-    if (cew == 0.0)
-        return;
-    double r = cpw / cew;
-    int i = t->jnode[j + t->joff];
-    if (r > 0 && r < t->rho[i])
-        t->rho[i] = r;
+    ray_hit(t, f, j, cpw / cew);
 }
 
 /* Casts the node rays that segment (p, q) (relative to the hub) meets: the
@@ -865,30 +945,52 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
         vx = px + s1 * wx;
         vz = pz + s1 * wz;
     }
-    const int ju = j;
     const double cpw = px * wz - pz * wx;
     /* Walk to v's bracket, casting every ray passed: going up, ray j + 1 is
      * past u (ray_side(j + 1, u) < 0) and reached by v when
      * ray_side(j + 1, v) >= 0; going down, ray j is not past u and past v. */
     double dv = ray_side(t, j + 1, vx, vz);
     if (dv >= 0) {
+        /* ray_cross and ray_hit, the arrays in locals */
+        const double *rt = t->rtab + 2 * t->joff, rf = t->rf;
+        int *cj = t->cj;
+        double *cr = t->cr, *cd = t->cdelta;
+        int nc = f->nc, lastj = f->lastj;
+        /* in pairs (v2d, as the run): the same values */
+        const v2d w = {wx, wz}, v = {vx, vz};
+        v2d rj = v2d_load(rt + 2 * j + 2), d;
         do {
             j++;
-            ray_cross(t, j, cpw, wx, wz);
-        } while ((dv = ray_side(t, j + 1, vx, vz)) >= 0);
+            const v2d ce = w * rj; /* (c wx, s wz) of ray j */
+            double r = cpw / (ce[1] + ce[0]);
+            if (r > 0 && r < rf) {
+                if (j > lastj) {
+                    cj[nc] = j;
+                    cr[nc] = r;
+                    cd[nc] = rf - r;
+                    nc++;
+                    lastj = j;
+                } else {
+                    f->nc = nc;
+                    fan_keep(t, f, j, r);
+                    nc = f->nc;
+                    lastj = f->lastj;
+                }
+            }
+            rj = v2d_load(rt + 2 * j + 2);
+            d = v * rj;
+        } while ((dv = d[0] + d[1]) >= 0);
+        f->nc = nc;
+        f->lastj = lastj;
     } else {
         while ((dv = ray_side(t, j, vx, vz)) < 0) {
-            ray_cross(t, j, cpw, wx, wz);
+            ray_cross(t, f, j, cpw, wx, wz);
             j--;
         }
         if (dv == 0) /* v exactly on ray j (a turning point in angle) */
-            ray_hit(t, j, vx * t->rtab[2 * (j + t->joff) + 1] - vz * t->rtab[2 * (j + t->joff)]);
+            ray_hit(t, f, j,
+                    vx * t->rtab[2 * (j + t->joff) + 1] - vz * t->rtab[2 * (j + t->joff)]);
     }
-    int lo = ju < j ? ju : j, hi = ju < j ? j : ju;
-    if (lo < f->jmin)
-        f->jmin = lo;
-    if (hi > f->jmax)
-        f->jmax = hi;
     if (qq <= rf2) {
         f->lx = qx;
         f->lz = qz;
@@ -896,14 +998,17 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
     }
 }
 
-/* Segments k0 .. k1 - 1 of the polyline (X, Z), the hub at (xh, zh). A run
+/* Segments k0 .. k1 - 1 of the polyline (X, Z; XZ the same as pairs), the
+ * hub at (xh, zh). A run
  * of segments inside the disk, continuing one another, takes the short path:
  * the closest-point test and the ray walk, no clipping, no angle. */
-static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, size_t k0,
-                         size_t k1, double xh, double zh)
+static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
+                         const double *XZ, size_t k0, size_t k1, double xh, double zh)
 {
-    const double rf2 = t->rf * t->rf;
+    const double rf = t->rf, rf2 = rf * rf;
     const double *rt = t->rtab + 2 * t->joff; /* rt[2 j] = cos, rt[2 j + 1] = sin of ray j */
+    int *cj = t->cj;
+    double *cr = t->cr, *cd = t->cdelta;
     size_t k = k0;
     while (k < k1) {
         double px = X[k] - xh, pz = Z[k] - zh;
@@ -923,80 +1028,121 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
         fan_segment(t, f, px, pz, qx, qz);
         /* q is inside the disk with its bracket in f->lj: run on */
         double rmin2 = f->rmin2;
-        int j = f->lj, jmin = f->jmin, jmax = f->jmax;
+        /* the closest point found in this run: 2 v for vertex v, 2 k + 1
+         * inside segment k (its coordinates worked out after the run, by
+         * the same expressions) */
+        size_t best = SIZE_MAX;
+        int j = f->lj, nc = f->nc, lastj = f->lastj;
         double pp = qx * qx + qz * qz;
-        /* rays j (c0, s0) and j + 1 (c1, s1), reloaded when j moves */
-        double c0 = rt[2 * j], s0 = rt[2 * j + 1], c1 = rt[2 * j + 2], s1 = rt[2 * j + 3];
+        /* The run with (x, z) pairs in one register (v2d): each pair of
+         * products is rounded as the scalar products are, and each sum of
+         * two is the same sum, so every value is the scalar one bit for bit. */
+        const v2d hub = {xh, zh};
+        v2d vq = {qx, qz}, vp;
+        /* ray j + 1 (c, s), reloaded when j moves */
+        v2d r1 = v2d_load(rt + 2 * j + 2);
         for (; k < k1; k++) {
-            px = qx;
-            pz = qz;
-            qx = X[k + 1] - xh;
-            qz = Z[k + 1] - zh;
-            double qq = qx * qx + qz * qz;
+            vp = vq;
+            vq = v2d_load(XZ + 2 * (k + 1)) - hub;
+            const v2d q2v = vq * vq;
+            double qq = q2v[0] + q2v[1];
             if (!(qq <= rf2))
                 break;
-            double wx = qx - px, wz = qz - pz;
+            const v2d w = vq - vp;
             /* closest point: q, or inside the segment (p was seen already) */
             if (qq < rmin2) {
                 rmin2 = qq;
-                f->cx = qx;
-                f->cz = qz;
+                best = 2 * (k + 1);
             }
-            double pw = px * wx + pz * wz;
+            const v2d pwv = vp * w;
+            double pw = pwv[0] + pwv[1];
             if (pw < 0) {
-                double ww = wx * wx + wz * wz;
+                const v2d wwv = w * w;
+                double ww = wwv[0] + wwv[1];
                 if (pw > -ww) {
                     double num = pp * ww - pw * pw;
                     if (num < rmin2 * ww) {
-                        double sc = -pw / ww;
                         rmin2 = num / ww;
-                        f->cx = px + sc * wx;
-                        f->cz = pz + sc * wz;
+                        best = 2 * k + 1;
                     }
                 }
             }
             pp = qq;
-            double dv = qx * c1 + qz * s1;
+            v2d dvv = vq * r1;
+            double dv = dvv[0] + dvv[1];
             if (dv >= 0) {
-                const double cpw = px * wz - pz * wx;
-                if (j < jmin)
-                    jmin = j;
+                /* cpw = px wz - pz wx */
+                const v2d cp = vp * (v2d){w[1], w[0]};
+                const double cpw = cp[0] - cp[1];
                 do {
                     j++;
-                    ray_cross(t, j, cpw, wx, wz);
-                } while ((dv = qx * rt[2 * j + 2] + qz * rt[2 * j + 3]) >= 0);
-                if (j > jmax)
-                    jmax = j;
-                c0 = rt[2 * j];
-                s0 = rt[2 * j + 1];
-                c1 = rt[2 * j + 2];
-                s1 = rt[2 * j + 3];
-            } else if ((dv = qx * c0 + qz * s0) <= 0) {
-                if (dv < 0) {
-                    const double cpw = px * wz - pz * wx;
-                    if (j > jmax)
-                        jmax = j;
-                    do {
-                        ray_cross(t, j, cpw, wx, wz);
-                        j--;
-                    } while ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) < 0);
+                    /* cross(e_j, w) = s wz + c wx, with r1 = (c, s) of ray j */
+                    const v2d ce = w * r1;
+                    double r = cpw / (ce[1] + ce[0]);
+                    if (r > 0 && r < rf) {
+                        if (j > lastj) { /* ray_hit's list, inline */
+                            cj[nc] = j;
+                            cr[nc] = r;
+                            cd[nc] = rf - r;
+                            nc++;
+                            lastj = j;
+                        } else {
+                            f->nc = nc;
+                            fan_keep(t, f, j, r);
+                            nc = f->nc;
+                            lastj = f->lastj;
+                        }
+                    }
+                    r1 = v2d_load(rt + 2 * j + 2);
+                    dvv = vq * r1;
+                } while ((dv = dvv[0] + dvv[1]) >= 0);
+            } else {
+                const v2d r0 = v2d_load(rt + 2 * j);
+                const v2d d0 = vq * r0;
+                if ((dv = d0[0] + d0[1]) <= 0) {
+                    qx = vq[0];
+                    qz = vq[1];
+                    px = vp[0];
+                    pz = vp[1];
+                    const double wx = w[0], wz = w[1];
+                    f->nc = nc;
+                    f->lastj = lastj;
+                    if (dv < 0) {
+                        const double cpw = px * wz - pz * wx;
+                        do {
+                            ray_cross(t, f, j, cpw, wx, wz);
+                            j--;
+                        } while ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) < 0);
+                    }
+                    if (dv == 0) /* q exactly on ray j */
+                        ray_hit(t, f, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
+                    nc = f->nc;
+                    lastj = f->lastj;
+                    r1 = v2d_load(rt + 2 * j + 2);
                 }
-                if (dv == 0) { /* q exactly on ray j */
-                    ray_hit(t, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
-                    if (j > jmax)
-                        jmax = j;
-                }
-                if (j < jmin)
-                    jmin = j;
-                c0 = rt[2 * j];
-                s0 = rt[2 * j + 1];
-                c1 = rt[2 * j + 2];
-                s1 = rt[2 * j + 3];
             }
         }
+        px = vp[0];
+        pz = vp[1];
+        qx = vq[0];
+        qz = vq[1];
         f->rmin2 = rmin2;
-        f->jmin = jmin;
-        f->jmax = jmax;
+        if (best != SIZE_MAX) {
+            const size_t v = best / 2;
+            if (best % 2 == 0) {
+                f->cx = X[v] - xh;
+                f->cz = Z[v] - zh;
+            } else {
+                double ax = X[v] - xh, az = Z[v] - zh;
+                double wx = (X[v + 1] - xh) - ax, wz = (Z[v + 1] - zh) - az;
+                double ww = wx * wx + wz * wz, pw = ax * wx + az * wz;
+                double sc = -pw / ww;
+                f->cx = ax + sc * wx;
+                f->cz = az + sc * wz;
+            }
+        }
+        f->nc = nc;
+        f->lastj = lastj;
         f->lj = j;
         /* the point whose bracket j is: q, or p if the run stopped at a q
          * outside the disk */
@@ -1010,15 +1156,14 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, s
     }
 }
 
-/* Collects candidates from rho over [jmin, jmax] and resets rho there; the
- * warm-started contact nodes among them are linked (link_contacts). */
-static void gather(bs_tire *t, const fan *f)
+/* The candidates of the walk, in increasing signed index j: from the list
+ * (its distances turned into delta = rf - rho) or from rho over [jmin,
+ * jmax] (reset there); the warm-started contact nodes among them are
+ * linked (link_contacts). */
+static void gather(bs_tire *t, fan *f)
 {
     const double rf = t->rf;
-    int nc = 0;
-    int j0 = f->jmin, j1 = f->jmax;
-    if (j1 - j0 + 1 > t->n) /* cannot happen without a hub in the ground */
-        j1 = j0 + t->n - 1;
+    const int n = t->n;
     /* the arrays in locals: the byte stores to cact would otherwise make
      * the compiler read every pointer of t again */
     const int *jnode = t->jnode + t->joff;
@@ -1027,27 +1172,53 @@ static void gather(bs_tire *t, const fan *f)
     int *cj = t->cj, *cnext = t->cnext, *cprev = t->cprev;
     unsigned char *cact = t->cact;
     int na = 0, first = -1, last = -1;
-    for (int j = j0; j <= j1; j++) {
-        int i = jnode[j];
-        double r = rho[i];
-        if (r < rf) {
-            cj[nc] = j;
-            cdelta[nc] = rf - r;
+    int nc = f->nc;
+    prev_mark(t, 1);
+    if (f->mono && nc > 0 && cj[nc - 1] - cj[0] >= n) /* cannot happen without a hub in the ground */
+        fan_keep(t, f, cj[0], t->cr[0]); /* to rho, as out of order */
+    if (f->mono) {
+        for (int k = 0; k < nc; k++) {
+            int i = jnode[cj[k]];
             unsigned char a = prev[i]; /* warm start */
-            cact[nc] = a;
+            cact[k] = a;
             if (a) { /* linked as link_contacts would */
                 if (last >= 0)
-                    cnext[last] = nc;
+                    cnext[last] = k;
                 else
-                    first = nc;
-                cprev[nc] = last;
-                last = nc;
+                    first = k;
+                cprev[k] = last;
+                last = k;
                 na++;
             }
-            nc++;
-            rho[i] = rf;
+        }
+    } else {
+        nc = 0;
+        int j0 = f->jmin, j1 = f->jmax;
+        if (j1 - j0 + 1 > n) /* cannot happen without a hub in the ground */
+            j1 = j0 + n - 1;
+        for (int j = j0; j <= j1; j++) {
+            int i = jnode[j];
+            double r = rho[i];
+            if (r < rf) {
+                cj[nc] = j;
+                cdelta[nc] = rf - r;
+                unsigned char a = prev[i]; /* warm start */
+                cact[nc] = a;
+                if (a) { /* linked as link_contacts would */
+                    if (last >= 0)
+                        cnext[last] = nc;
+                    else
+                        first = nc;
+                    cprev[nc] = last;
+                    last = nc;
+                    na++;
+                }
+                nc++;
+                rho[i] = rf;
+            }
         }
     }
+    prev_mark(t, 0);
     if (na > 0) {
         cnext[last] = first;
         cprev[first] = last;
@@ -1055,6 +1226,262 @@ static void gather(bs_tire *t, const fan *f)
     t->afirst = first;
     t->na = na;
     t->ncand = nc;
+}
+
+/* Contact force at candidate position k of the listed candidates
+ * (cj[k] = j0 + k) between the contact positions kp and kn: force_at. */
+static inline double list_force(const bs_tire *t, int k, int kp, int kn)
+{
+    const int n = t->n;
+    const double *cdelta = t->cdelta;
+    const int m_r = kn - k - 1 + (kn <= k ? n : 0); /* free nodes to the right */
+    const int m_l = k - kp - 1 + (kp >= k ? n : 0); /* free nodes to the left */
+    const double da = cdelta[k];
+    double dright, dleft;
+    if (m_r == 0)
+        dright = cdelta[kn];
+    else
+        dright = da * t->arc_end[m_r] + cdelta[kn] * t->arc_far[m_r];
+    if (m_l == 0)
+        dleft = cdelta[kp];
+    else
+        dleft = cdelta[kp] * t->arc_far[m_l] + da * t->arc_end[m_l];
+    return t->Kd * da - t->kb * (dleft + dright);
+}
+
+/* The position of a free candidate of the listed candidates between the
+ * contact positions k and kn (cyclically) inside the ground (check_free's
+ * test), -1 if none: the nearest to k past it, else (round the turn) the
+ * nearest to kn before it. */
+static int list_free_inside(const bs_tire *t, int k, int kn)
+{
+    const int n = t->n, nc = t->ncand;
+    const double *cdelta = t->cdelta, *qp = t->qpow, *om = t->omq;
+    const int m = kn - k - 1 + (kn <= k ? n : 0);
+    if (m == 0)
+        return -1;
+    const double a = cdelta[k], b = cdelta[kn];
+    const double inv = 1.0 / om[2 * m + 2];
+    const int fend = kn > k ? kn : nc;
+    for (int f = k + 1; f < fend; f++) {
+        const int p = f - k;
+        double dk = (a * qp[p] * om[2 * (m + 1 - p)] + b * qp[m + 1 - p] * om[2 * p]) * inv;
+        if (dk < cdelta[f])
+            return f;
+    }
+    if (kn <= k)
+        for (int f = kn - 1; f >= 0; f--) {
+            const int p = f - k + n;
+            double dk = (a * qp[p] * om[2 * (m + 1 - p)] + b * qp[m + 1 - p] * om[2 * p]) * inv;
+            if (dk < cdelta[f])
+                return f;
+        }
+    return -1;
+}
+
+/* The warm start's common case, checked in one pass: the candidates are
+ * the listed crossings with consecutive ray indices (cj[k] = cj[0] + k), the
+ * previous contact nodes among them sit at positions A[0..na) (increasing;
+ * A = NULL: the positions k0 .. k1, na of them),
+ * and with that contact set no contact force is negative and no free
+ * candidate is inside the ground. That set is then the solution
+ * (release_negative and check_free would change nothing: the same forces
+ * and deflections, computed here by the same expressions), and the hub
+ * force and contact length are summed as solve_lcp sums them, node by node
+ * in candidate order. Returns 1 if solved, 0 if a check fails. */
+/* warm_verify's answers: solved, or why not (for one patch, the next contact
+ * set to try: a neighbour inside the ground joins, an end node with a
+ * negative force leaves), or 0 (some other check failed). */
+enum { WARM_FAIL, WARM_OK, WARM_GROW_RIGHT, WARM_GROW_LEFT, WARM_SHRINK_LEFT, WARM_SHRINK_RIGHT };
+
+static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire_result *res)
+{
+    const double *cdelta = t->cdelta, *rt = t->rtab + 2 * t->joff;
+    const double Kd = t->Kd, kb = t->kb, rf = t->rf, dphi = t->dphi;
+    const int j0 = t->cj[0];
+    double *cg = t->cg;
+    double sx = 0.0, sz = 0.0, clen = 0.0;
+    double px = 0, pz = 0; /* ground point of the previous contact node */
+    int kprev = -2;
+    /* one contact node's share of the sums (solve_lcp's loop) */
+#define WARM_SUM(k, g)                                                                            \
+    do {                                                                                          \
+        const double c_ = rt[2 * (j0 + (k))], s_ = rt[2 * (j0 + (k)) + 1];                        \
+        sx += (g) * s_;                                                                           \
+        sz += (g) * c_;                                                                           \
+        double r_ = rf - cdelta[k];                                                               \
+        double x_ = r_ * s_, z_ = -r_ * c_;                                                       \
+        if (kprev == (k) - 1)                                                                     \
+            clen += sqrt((x_ - px) * (x_ - px) + (z_ - pz) * (z_ - pz));                          \
+        else                                                                                      \
+            clen += r_ * dphi; /* a new patch: one node spacing */                                \
+        kprev = (k);                                                                              \
+        px = x_;                                                                                  \
+        pz = z_;                                                                                  \
+    } while (0)
+    if (A) {
+        k0 = A[0];
+        k1 = A[na - 1];
+    }
+    if (k1 - k0 == na - 1) {
+        /* one patch k0 .. k1: its inner nodes have both neighbours in contact */
+        const int fin = list_free_inside(t, k1, k0);
+        if (fin >= 0) /* a neighbour of the patch inside the ground: it joins */
+            return fin == k1 + 1 ? WARM_GROW_RIGHT : (fin == k0 - 1 ? WARM_GROW_LEFT : 0);
+        double g = list_force(t, k0, k1, na > 1 ? k0 + 1 : k0);
+        if (g < 0) /* the patch's first node pulls: it leaves */
+            return na > 1 ? WARM_SHRINK_LEFT : 0;
+        cg[k0] = g;
+        WARM_SUM(k0, g);
+        if (na > 1) {
+            double dl = cdelta[k0], da = cdelta[k0 + 1];
+            /* in pairs (v2d): (sz, sx) += g (c, s) lane by lane; (-z, x) =
+             * r (c, s), and -z and the previous -pz differ only in sign from
+             * z - pz, so the square is the same */
+            v2d scx = {sz, sx}, pnx = {-pz, px};
+            for (int k = k0 + 1; k < k1; k++) {
+                const double dr = cdelta[k + 1];
+                g = Kd * da - kb * (dl + dr);
+                if (g < 0)
+                    return 0;
+                cg[k] = g;
+                const v2d cs = v2d_load(rt + 2 * (j0 + k));
+                scx += g * cs;
+                const v2d nx = (rf - da) * cs;
+                const v2d dd = (nx - pnx) * (nx - pnx);
+                clen += sqrt(dd[1] + dd[0]);
+                pnx = nx;
+                dl = da;
+                da = dr;
+            }
+            sz = scx[0];
+            sx = scx[1];
+            pz = -pnx[0];
+            px = pnx[1];
+            kprev = k1 - 1;
+            g = list_force(t, k1, k1 - 1, k0);
+            if (g < 0) /* the patch's last node pulls: it leaves */
+                return WARM_SHRINK_RIGHT;
+            cg[k1] = g;
+            WARM_SUM(k1, g);
+        }
+    } else {
+        for (int a = 0; a < na; a++) {
+            const int k = A[a];
+            const int kn = A[a + 1 < na ? a + 1 : 0], kp = A[a > 0 ? a - 1 : na - 1];
+            const double g = list_force(t, k, kp, kn);
+            if (g < 0 || list_free_inside(t, k, kn) >= 0)
+                return 0;
+            cg[k] = g;
+            WARM_SUM(k, g);
+        }
+    }
+#undef WARM_SUM
+    int *prev_list = t->prev_list;
+    if (A)
+        for (int a = 0; a < na; a++)
+            prev_list[a] = j0 + A[a];
+    else
+        for (int a = 0; a < na; a++)
+            prev_list[a] = j0 + k0 + a;
+    t->nprev = na;
+    t->na = na;
+    t->afirst = k0;
+    t->cact_stale = 1;
+    res->fx = -t->fscale * sx;
+    res->fz = t->fscale * sz;
+    res->contact_nodes = na;
+    res->contact_length = clen;
+    res->iterations = 1;
+    res->cold = 0;
+    res->flat = 0;
+    t->full_valid = 0;
+    return WARM_OK;
+}
+
+/* The warm start from the walk's list (warm_verify). Returns 0 if it does
+ * not apply (gather then collects the candidates), 1 if solved, 2 if the
+ * candidates and the warm contact set are set up (flags and links, as
+ * gather sets them) for solve_lcp. */
+static int warm_solve(bs_tire *t, const fan *f, bs_tire_result *res)
+{
+    const int nc = f->nc, n = t->n;
+    const int *cj = t->cj;
+    if (!f->mono || nc == 0 || !t->warm || t->nprev == 0 || cj[nc - 1] - cj[0] != nc - 1)
+        return 0;
+    /* the previous contact nodes among the candidates: positions, in order */
+    const int j0 = cj[0], np = t->nprev;
+    const int *pl = t->prev_list;
+    int *A = NULL;
+    int na = 0, k0 = 0, k1 = -1;
+    if (pl[np - 1] - pl[0] == np - 1) {
+        /* one run of nodes: its positions (shifted by a turn or not) */
+        int hits = 0;
+        for (int s = -n; s <= n; s += n) {
+            int lo = pl[0] - j0 + s, hi = lo + np - 1;
+            lo = lo > 0 ? lo : 0;
+            hi = hi < nc - 1 ? hi : nc - 1;
+            if (lo <= hi) {
+                hits++;
+                k0 = lo;
+                k1 = hi;
+            }
+        }
+        if (hits > 1)
+            return 0; /* wrapped round: gather sorts it out */
+        na = k1 - k0 + 1;
+    } else {
+        A = t->alist;
+        int last = -1;
+        for (int k = 0; k < np; k++) {
+            int pos = pl[k] - j0;
+            if (pos < 0)
+                pos += n;
+            else if (pos >= nc)
+                pos -= n;
+            if (pos >= 0 && pos < nc) {
+                if (pos <= last)
+                    return 0; /* not in order: gather sorts it out */
+                A[na++] = pos;
+                last = pos;
+            }
+        }
+    }
+    if (na == 0)
+        return 0;
+    t->ncand = nc;
+    /* One patch: a neighbour that enters the ground joins it, an end node
+     * that pulls leaves it, and the set is checked again, a few times at
+     * most. Whatever the steps, a set that passes every check is the
+     * unique solution; if none does, the rounds of solve_lcp start from
+     * the warm set as before. */
+    int a0 = k0, a1 = k1;
+    for (int round = 1;; round++) {
+        int why = warm_verify(t, A, A ? na : a1 - a0 + 1, a0, a1, res);
+        if (why == WARM_OK) {
+            res->iterations = round;
+            return 1;
+        }
+        if (A || why == WARM_FAIL || round >= WARM_MAX_PASSES)
+            break;
+        if (why == WARM_GROW_RIGHT)
+            a1++;
+        else if (why == WARM_GROW_LEFT)
+            a0--;
+        else if (why == WARM_SHRINK_LEFT)
+            a0++;
+        else
+            a1--;
+    }
+    unsigned char *cact = t->cact;
+    memset(cact, 0, nc);
+    if (A)
+        for (int a = 0; a < na; a++)
+            cact[A[a]] = 1;
+    else
+        memset(cact + k0, 1, na);
+    link_contacts(t);
+    return 2;
 }
 
 static void rim_force(const bs_tire *t, double rmin, double ux, double uz, bs_tire_result *res)
@@ -1084,13 +1511,28 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
                             xh, zh);
     const double rf = t->rf;
     double zflat;
-    const int flat = bs_profile_flat_under(p, xh - rf, xh + rf, &zflat);
-    /* level ground under the whole tyre: the height under the hub is zflat */
-    double zg = flat ? zflat : bs_profile_height(p, xh);
-    if (!(zh > zg))
+    if (t->hint_p != p) {
+        t->hint_p = p;
+        for (int k = 0; k < 5; k++)
+            t->hint[k] = SIZE_MAX;
+    }
+    const int flat = bs_profile_flat_under_near(p, xh - rf, xh + rf, &zflat, &t->hint[0]);
+    double zmax = flat ? zflat : bs_profile_height_max_near(p, xh - rf, xh + rf, &t->hint[1],
+                                                            &t->hint[2]);
+    /* level ground under the whole tyre: the height under the hub is zflat;
+     * otherwise it is at most zmax, so well above zmax (beyond any rounding
+     * of the two) the hub is clear without asking */
+    if (!flat && !(zh > zmax + 1e-9 * (1 + fabs(zmax)))) {
+        double zg = bs_profile_height(p, xh);
+        if (!(zh > zg))
+            return bs_error_set(err, BS_EBOTTOM,
+                                "tyre bottomed out: the hub (x %.6g m, z %.6g m) is in the ground "
+                                "(height %.6g m there)", xh, zh, zg);
+    }
+    if (flat && !(zh > zflat))
         return bs_error_set(err, BS_EBOTTOM,
                             "tyre bottomed out: the hub (x %.6g m, z %.6g m) is in the ground "
-                            "(height %.6g m there)", xh, zh, zg);
+                            "(height %.6g m there)", xh, zh, zflat);
     if (flat) {
         bs_status st = flat_solve(t, rf - (zh - zflat), res, err);
         t->hx = xh;
@@ -1101,11 +1543,10 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         flat_materialize(t); /* its contact set warm-starts this solve */
     const double *X = p->x, *Z = p->z;
     const size_t n = p->n;
-    fan f = {INT_MAX, INT_MIN, INFINITY, 0, 0, NAN, NAN, 0};
+    fan f = {INFINITY, 0, 0, NAN, NAN, 0, 1, 0, INT_MIN, INT_MAX, INT_MIN};
     double xl = xh - rf, xr = xh + rf;
     /* Narrow the window: ground no higher than zmax enters the disk only
      * within sqrt(rf^2 - (zh - zmax)^2) of the hub. */
-    double zmax = bs_profile_height_max(p, xl, xr);
     if (zh - zmax > 0) {
         double hw = rf * rf - (zh - zmax) * (zh - zmax);
         hw = hw > 0 ? sqrt(hw) * (1 + 1e-12) + 1e-12 : 0.0;
@@ -1117,25 +1558,22 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         fan_segment(t, &f, xl - 1.0 - xh, Z[0] - zh, X[0] - xh, Z[0] - zh);
         k0 = 0;
     } else {
-        k0 = bs_profile_locate(p, xl);
+        k0 = bs_profile_locate_near(p, xl, &t->hint[3]);
     }
     /* segments k0..k1-1 between vertices whose x reaches into [xl, xr] */
-    size_t k1 = xr < X[n - 1] ? bs_profile_locate(p, xr) + 1 : n - 1;
+    size_t k1 = xr < X[n - 1] ? bs_profile_locate_near(p, xr, &t->hint[4]) + 1 : n - 1;
     if (k1 > n - 1)
         k1 = n - 1;
-    fan_polyline(t, &f, X, Z, k0, k1, xh, zh);
+    fan_polyline(t, &f, X, Z, p->xz, k0, k1, xh, zh);
     if (xr > X[n - 1])
         fan_segment(t, &f, X[n - 1] - xh, Z[n - 1] - zh, xr + 1.0 - xh, Z[n - 1] - zh);
-    if (f.jmin <= f.jmax) {
-        gather(t, &f);
-    } else {
-        t->ncand = 0;
-        t->na = 0;
-        t->afirst = -1;
-    }
     t->hx = xh;
     t->hz = zh;
-    solve_lcp(t, res, 1);
+    int w = warm_solve(t, &f, res);
+    if (w == 0)
+        gather(t, &f);
+    if (w != 1)
+        solve_lcp(t, res, 1);
     double rmin = sqrt(f.rmin2);
     if (rmin > 0 && isfinite(rmin))
         rim_force(t, rmin, f.cx / rmin, f.cz / rmin, res);
@@ -1163,16 +1601,12 @@ static void flat_materialize(bs_tire *t)
     }
     t->ncand = nc;
     active_pass(t, 1);
-    for (int k = 0; k < t->nprev; k++)
-        t->prev[t->prev_list[k]] = 0;
     t->nprev = 0;
     for (int k = 0; k < nc; k++)
-        if (t->cact[k]) {
-            int i = node_of(t, t->cj[k]);
-            t->prev[i] = 1;
-            t->prev_list[t->nprev++] = i;
-        }
+        if (t->cact[k])
+            t->prev_list[t->nprev++] = t->cj[k];
     t->flat_pending = 0;
+    t->cact_stale = 0;
 }
 
 /* Deflection of the first free node next to a run |j| <= J, and whether
@@ -1243,6 +1677,7 @@ static bs_status flat_solve(bs_tire *t, double deflection, bs_tire_result *res, 
         /* Contact reaching the horizontal: not a tyre any more, but solve it
          * with the general path all the same. */
         int nc = 0;
+        prev_mark(t, 1);
         for (int j = -Jc; j <= Jc; j++) {
             int i = node_of(t, j);
             t->cj[nc] = j;
@@ -1250,6 +1685,7 @@ static bs_status flat_solve(bs_tire *t, double deflection, bs_tire_result *res, 
             t->cact[nc] = t->prev[i]; /* warm start */
             nc++;
         }
+        prev_mark(t, 0);
         t->ncand = nc;
         t->flat_pending = 0;
         t->flat_warm_J = -1;
@@ -1403,6 +1839,12 @@ static void fill_full(bs_tire *t)
         return;
     if (t->flat_pending)
         flat_materialize(t);
+    if (t->cact_stale) { /* warm_verify: consecutive candidates, prev_list the contact set */
+        memset(t->cact, 0, t->ncand);
+        for (int a = 0; a < t->nprev; a++)
+            t->cact[t->prev_list[a] - t->cj[0]] = 1;
+        t->cact_stale = 0;
+    }
     const int n = t->n;
     memset(t->d, 0, n * sizeof *t->d);
     memset(t->delta, 0, n * sizeof *t->delta);
