@@ -299,14 +299,19 @@ typedef struct ksum {
     double s, c;
 } ksum;
 
-static void ksum_add(ksum *k, double x)
+/* Adds x >= 0 to a sum of such terms (s >= 0): the comparison of Neumaier's
+ * |s| >= |x| without the absolute values, which change nothing then (a NaN
+ * fails both forms). */
+static inline void ksum_add_nonneg(ksum *k, double x)
 {
-    double t = k->s + x;
-    if (fabs(k->s) >= fabs(x))
-        k->c += (k->s - t) + x;
+    double s = k->s, c = k->c;
+    double t = s + x;
+    if (s >= x)
+        c += (s - t) + x;
     else
-        k->c += (x - t) + k->s;
+        c += (x - t) + s;
     k->s = t;
+    k->c = c;
 }
 
 static double ksum_value(const ksum *k)
@@ -321,6 +326,7 @@ typedef struct axis_state {
     ksum sum2, sum4;
     double peak;
     double max_ms;  /* largest running mean square */
+    int axis;       /* its index in the sample (0, 1, 2: x, y, z) */
 } axis_state;
 
 struct bs_comfort {
@@ -328,6 +334,8 @@ struct bs_comfort {
     int present[BS_COMFORT_AXES];
     bs_weighting weighting[BS_COMFORT_AXES];
     axis_state ax[BS_COMFORT_AXES];
+    int nact;                          /* number of present axes */
+    axis_state *act[BS_COMFORT_AXES];  /* the present axes, in order x, y, z */
     size_t win;        /* samples of weight 1 in the running window: floor(rate tau) */
     double frac;       /* weight of the one before them: rate tau - win */
     size_t len;        /* ring length: win + 1 */
@@ -385,6 +393,8 @@ bs_comfort *bs_comfort_create(double rate, const int present[BS_COMFORT_AXES],
         c->weighting[j] = c->present[j] ? weighting[j] : BS_WEIGHT_NONE;
         if (!c->present[j])
             continue;
+        c->ax[j].axis = j;
+        c->act[c->nact++] = &c->ax[j];
         make_cascade(c->weighting[j], rate, &c->ax[j].filter);
         c->ax[j].ring = malloc(c->len * sizeof *c->ax[j].ring);
         if (!c->ax[j].ring) {
@@ -427,51 +437,118 @@ void bs_comfort_reset(bs_comfort *c)
     c->n = 0;
 }
 
+/* One step of biquad q (cascade_step's body). */
+static inline double biquad_step(biquad *q, double x)
+{
+    double y = q->b0 * x + q->s1;
+    q->s1 = q->b1 * x - q->a1 * y + q->s2;
+    q->s2 = q->b2 * x - q->a2 * y;
+    return y;
+}
+
+/* cascade_step unrolled for the stage counts make_stages gives (0 to 4). */
+static inline double cascade_step_unrolled(cascade *f, double x)
+{
+    biquad *q = f->q;
+    switch (f->n) {
+    case 4:
+        x = biquad_step(&q[0], x);
+        x = biquad_step(&q[1], x);
+        x = biquad_step(&q[2], x);
+        return biquad_step(&q[3], x);
+    case 3:
+        x = biquad_step(&q[0], x);
+        x = biquad_step(&q[1], x);
+        return biquad_step(&q[2], x);
+    case 2:
+        x = biquad_step(&q[0], x);
+        return biquad_step(&q[1], x);
+    case 1:
+        return biquad_step(&q[0], x);
+    default:
+        return cascade_step(f, x);
+    }
+}
+
+/* How a sample moves the running window. */
+enum { RING_PLAIN, RING_WRAP, RING_SHORT };
+
+/* Pushes the sample x of one present axis; returns its running mean square.
+ * ring is PLAIN (win > 0, no wrap-around), WRAP (win > 0, the ring wraps
+ * around with this sample) or SHORT (win = 0); it is a constant where this is
+ * inlined, so that each case compiles to its own straight code. */
+static inline __attribute__((always_inline)) double
+axis_push(const bs_comfort *c, axis_state *s, double x, size_t pos, size_t next, int ring)
+{
+    double y = cascade_step_unrolled(&s->filter, x);
+    double q = y * y;
+    double ay = fabs(y);
+    double peak = s->peak;
+    /* the same test as ay > peak || isnan(ay), tried only when ay <= peak fails */
+    if (!(ay <= peak) && (ay > peak || isnan(ay)))
+        s->peak = ay;
+    ksum_add_nonneg(&s->sum2, q);
+    ksum_add_nonneg(&s->sum4, q * q);
+    double *r = s->ring;
+    double full = s->full, fsample;
+    if (ring == RING_SHORT) { /* the window is shorter than one sample */
+        fsample = q;
+    } else {
+        fsample = r[next];
+        full += q - fsample;
+    }
+    r[pos] = q;
+    if (ring == RING_WRAP) { /* recompute the sum: no drift over long records */
+        /* next is 0: the sum over i = 1 .. len - 1, in that order */
+        double sum = 0;
+        size_t len = c->len, i = 1;
+        for (; i + 4 <= len; i += 4) {
+            sum += r[i];
+            sum += r[i + 1];
+            sum += r[i + 2];
+            sum += r[i + 3];
+        }
+        for (; i < len; i++)
+            sum += r[i];
+        full = sum;
+    }
+    s->full = full;
+    double ms = (full + c->frac * fsample) * c->dt / COMFORT_TAU;
+    if (ms < 0)
+        ms = 0;
+    double mx = s->max_ms;
+    if (!(ms <= mx) && (ms > mx || isnan(ms)))
+        s->max_ms = ms;
+    return ms;
+}
+
+/* bs_comfort_push for one kind of ring step. */
+static inline __attribute__((always_inline)) void push_ring(bs_comfort *c, const double *a,
+                                                            size_t next, int ring)
+{
+    size_t pos = c->pos;
+    double comb = 0;
+    for (axis_state *const *p = c->act, *const *e = p + c->nact; p < e; p++)
+        comb += axis_push(c, *p, a[(*p)->axis], pos, next, ring);
+    double mx = c->max_comb_ms;
+    if (!(comb <= mx) && (comb > mx || isnan(comb)))
+        c->max_comb_ms = comb;
+    c->pos = next;
+    c->n++;
+}
+
 void bs_comfort_push(bs_comfort *c, const double a[BS_COMFORT_AXES])
 {
     /* The ring holds, before this sample, the samples 1 .. win + 1 back from it:
      * ring[pos] is win + 1 back (it leaves the window), ring[next] is win back
      * (it leaves the part of weight 1 and becomes the fractional one). */
     size_t next = c->pos + 1 == c->len ? 0 : c->pos + 1;
-    int wrap = next == 0;
-    double comb = 0;
-    for (int j = 0; j < BS_COMFORT_AXES; j++) {
-        if (!c->present[j])
-            continue;
-        axis_state *s = &c->ax[j];
-        double y = cascade_step(&s->filter, a[j]);
-        double q = y * y;
-        double ay = fabs(y);
-        if (ay > s->peak || isnan(ay))
-            s->peak = ay;
-        ksum_add(&s->sum2, q);
-        ksum_add(&s->sum4, q * q);
-        double fsample;
-        if (c->win == 0) { /* the window is shorter than one sample */
-            fsample = q;
-        } else {
-            fsample = s->ring[next];
-            s->full += q - fsample;
-        }
-        s->ring[c->pos] = q;
-        if (wrap && c->win > 0) { /* recompute the sum: no drift over long records */
-            double sum = 0;
-            for (size_t i = 0; i < c->len; i++)
-                if (i != next)
-                    sum += s->ring[i];
-            s->full = sum;
-        }
-        double ms = (s->full + c->frac * fsample) * c->dt / COMFORT_TAU;
-        if (ms < 0)
-            ms = 0;
-        if (ms > s->max_ms || isnan(ms))
-            s->max_ms = ms;
-        comb += ms;
-    }
-    if (comb > c->max_comb_ms || isnan(comb))
-        c->max_comb_ms = comb;
-    c->pos = next;
-    c->n++;
+    if (c->win == 0)
+        push_ring(c, a, next, RING_SHORT);
+    else if (next == 0)
+        push_ring(c, a, next, RING_WRAP);
+    else
+        push_ring(c, a, next, RING_PLAIN);
 }
 
 void bs_comfort_get(const bs_comfort *c, bs_comfort_result *res)
