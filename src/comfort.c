@@ -329,7 +329,10 @@ typedef struct axis_state {
     int axis;       /* its index in the sample (0, 1, 2: x, y, z) */
 } axis_state;
 
+typedef void (*push_fn)(bs_comfort *c, const double *a);
+
 struct bs_comfort {
+    push_fn push;      /* bs_comfort_push for these axes and filters (choose_push) */
     double rate, dt;
     int present[BS_COMFORT_AXES];
     bs_weighting weighting[BS_COMFORT_AXES];
@@ -343,6 +346,8 @@ struct bs_comfort {
     double max_comb_ms;/* largest sum over axes of the running mean squares */
     size_t n;
 };
+
+static push_fn choose_push(const bs_comfort *c);
 
 static const bs_weighting DEFAULT_WEIGHTING[BS_COMFORT_AXES] = { BS_WEIGHT_WD, BS_WEIGHT_WD,
                                                                  BS_WEIGHT_WK };
@@ -404,6 +409,7 @@ bs_comfort *bs_comfort_create(double rate, const int present[BS_COMFORT_AXES],
             return NULL;
         }
     }
+    c->push = choose_push(c);
     bs_comfort_reset(c);
     return c;
 }
@@ -446,11 +452,12 @@ static inline double biquad_step(biquad *q, double x)
     return y;
 }
 
-/* cascade_step unrolled for the stage counts make_stages gives (0 to 4). */
-static inline double cascade_step_unrolled(cascade *f, double x)
+/* cascade_step unrolled for the stage counts make_stages gives (1 to 4): n
+ * stages, a constant where this is inlined, or n < 0 for f->n. */
+static inline __attribute__((always_inline)) double cascade_step_n(cascade *f, double x, int n)
 {
     biquad *q = f->q;
-    switch (f->n) {
+    switch (n < 0 ? f->n : n) {
     case 4:
         x = biquad_step(&q[0], x);
         x = biquad_step(&q[1], x);
@@ -475,12 +482,13 @@ enum { RING_PLAIN, RING_WRAP, RING_SHORT };
 
 /* Pushes the sample x of one present axis; returns its running mean square.
  * ring is PLAIN (win > 0, no wrap-around), WRAP (win > 0, the ring wraps
- * around with this sample) or SHORT (win = 0); it is a constant where this is
- * inlined, so that each case compiles to its own straight code. */
+ * around with this sample) or SHORT (win = 0); it and nst (the filter's
+ * stage count, or -1 for any) are constants where this is inlined, so that
+ * each case compiles to its own straight code. */
 static inline __attribute__((always_inline)) double
-axis_push(const bs_comfort *c, axis_state *s, double x, size_t pos, size_t next, int ring)
+axis_push(const bs_comfort *c, axis_state *s, double x, size_t pos, size_t next, int ring, int nst)
 {
-    double y = cascade_step_unrolled(&s->filter, x);
+    double y = cascade_step_n(&s->filter, x, nst);
     double q = y * y;
     double ay = fabs(y);
     double peak = s->peak;
@@ -522,14 +530,25 @@ axis_push(const bs_comfort *c, axis_state *s, double x, size_t pos, size_t next,
     return ms;
 }
 
-/* bs_comfort_push for one kind of ring step. */
-static inline __attribute__((always_inline)) void push_ring(bs_comfort *c, const double *a,
-                                                            size_t next, int ring)
+/* bs_comfort_push for one kind of ring step. nax < 0: any present axes with
+ * any stage counts; otherwise the nax present axes have n0, n1, n2 stages. */
+static inline __attribute__((always_inline)) void
+push_ring(bs_comfort *c, const double *a, size_t next, int ring, int nax, int n0, int n1, int n2)
 {
     size_t pos = c->pos;
     double comb = 0;
-    for (axis_state *const *p = c->act, *const *e = p + c->nact; p < e; p++)
-        comb += axis_push(c, *p, a[(*p)->axis], pos, next, ring);
+    axis_state *const *p = c->act;
+    if (nax < 0) {
+        for (axis_state *const *e = p + c->nact; p < e; p++)
+            comb += axis_push(c, *p, a[(*p)->axis], pos, next, ring, -1);
+    } else {
+        if (nax > 0)
+            comb += axis_push(c, p[0], a[p[0]->axis], pos, next, ring, n0);
+        if (nax > 1)
+            comb += axis_push(c, p[1], a[p[1]->axis], pos, next, ring, n1);
+        if (nax > 2)
+            comb += axis_push(c, p[2], a[p[2]->axis], pos, next, ring, n2);
+    }
     double mx = c->max_comb_ms;
     if (!(comb <= mx) && (comb > mx || isnan(comb)))
         c->max_comb_ms = comb;
@@ -537,18 +556,72 @@ static inline __attribute__((always_inline)) void push_ring(bs_comfort *c, const
     c->n++;
 }
 
+/* The ring holds, before this sample, the samples 1 .. win + 1 back from it:
+ * ring[pos] is win + 1 back (it leaves the window), ring[next] is win back
+ * (it leaves the part of weight 1 and becomes the fractional one). */
+static size_t ring_next(const bs_comfort *c)
+{
+    return c->pos + 1 == c->len ? 0 : c->pos + 1;
+}
+
+/* Any axes, any window. */
+static void push_any(bs_comfort *c, const double *a)
+{
+    size_t next = ring_next(c);
+    if (c->win == 0)
+        push_ring(c, a, next, RING_SHORT, -1, 0, 0, 0);
+    else if (next == 0)
+        push_ring(c, a, next, RING_WRAP, -1, 0, 0, 0);
+    else
+        push_ring(c, a, next, RING_PLAIN, -1, 0, 0, 0);
+}
+
+/* The usual filters (at rates above 200 Hz: Wd 3 stages, Wk 4, band 2) with
+ * win > 0, straight; the ring's wrap-around goes to push_any. Not for three
+ * axes: GCC then adds the axes' mean squares with other operands first, which
+ * gives the other NaN's sign when two of them are NaN. */
+#define PUSH_FIXED(name, nax, n0, n1, n2)                                                        \
+    static void name(bs_comfort *c, const double *a)                                             \
+    {                                                                                            \
+        size_t next = ring_next(c);                                                              \
+        if (next == 0)                                                                           \
+            push_any(c, a);                                                                      \
+        else                                                                                     \
+            push_ring(c, a, next, RING_PLAIN, nax, n0, n1, n2);                                  \
+    }
+PUSH_FIXED(push_2, 1, 2, 0, 0)
+PUSH_FIXED(push_3, 1, 3, 0, 0)
+PUSH_FIXED(push_4, 1, 4, 0, 0)
+PUSH_FIXED(push_3_3, 2, 3, 3, 0)
+PUSH_FIXED(push_3_4, 2, 3, 4, 0)
+#undef PUSH_FIXED
+
+/* The push function for c's axes and window. */
+static push_fn choose_push(const bs_comfort *c)
+{
+    static const struct {
+        int nax, n[BS_COMFORT_AXES];
+        push_fn fn;
+    } fixed[] = {
+        { 1, { 2, 0, 0 }, push_2 },    { 1, { 3, 0, 0 }, push_3 },
+        { 1, { 4, 0, 0 }, push_4 },    { 2, { 3, 3, 0 }, push_3_3 },
+        { 2, { 3, 4, 0 }, push_3_4 },
+    };
+    if (c->win == 0)
+        return push_any;
+    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
+        int match = fixed[i].nax == c->nact;
+        for (int k = 0; match && k < c->nact; k++)
+            match = fixed[i].n[k] == c->act[k]->filter.n;
+        if (match)
+            return fixed[i].fn;
+    }
+    return push_any;
+}
+
 void bs_comfort_push(bs_comfort *c, const double a[BS_COMFORT_AXES])
 {
-    /* The ring holds, before this sample, the samples 1 .. win + 1 back from it:
-     * ring[pos] is win + 1 back (it leaves the window), ring[next] is win back
-     * (it leaves the part of weight 1 and becomes the fractional one). */
-    size_t next = c->pos + 1 == c->len ? 0 : c->pos + 1;
-    if (c->win == 0)
-        push_ring(c, a, next, RING_SHORT);
-    else if (next == 0)
-        push_ring(c, a, next, RING_WRAP);
-    else
-        push_ring(c, a, next, RING_PLAIN);
+    c->push(c, a);
 }
 
 void bs_comfort_get(const bs_comfort *c, bs_comfort_result *res)
