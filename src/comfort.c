@@ -27,8 +27,13 @@
 #include "bumpsim/comfort.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -157,6 +162,7 @@ double bs_weighting_magnitude(bs_weighting w, double f)
 typedef struct biquad {
     double b0, b1, b2, a1, a2;
     double s1, s2;
+    double mz; /* -0.0, after s2: biquad_step adds it to b2 x - a2 y (an exact identity) */
 } biquad;
 
 typedef struct cascade {
@@ -203,7 +209,7 @@ static void make_cascade(bs_weighting w, double rate, cascade *c)
         double A0 = a[0] + a[1] * k + a[2] * k2;
         double A1 = 2 * (a[0] - a[2] * k2);
         double A2 = a[0] - a[1] * k + a[2] * k2;
-        c->q[i] = (biquad){ B0 / A0, B1 / A0, B2 / A0, A1 / A0, A2 / A0, 0, 0 };
+        c->q[i] = (biquad){ B0 / A0, B1 / A0, B2 / A0, A1 / A0, A2 / A0, 0, 0, -0.0 };
     }
 }
 
@@ -294,36 +300,48 @@ const char *bs_comfort_class_name(bs_comfort_class c)
 
 /* ---- the streaming analysis ---- */
 
-/* A compensated (Neumaier) sum. */
-typedef struct ksum {
-    double s, c;
-} ksum;
+/* Compensated (Neumaier) sums of the squares and fourth powers: s[0], s[1]
+ * the sums, c[0], c[1] their compensations. */
+typedef struct ksum2 {
+    double s[2], c[2];
+} ksum2;
 
-/* Adds x >= 0 to a sum of such terms (s >= 0): the comparison of Neumaier's
- * |s| >= |x| without the absolute values, which change nothing then (a NaN
- * fails both forms). */
-static inline void ksum_add_nonneg(ksum *k, double x)
+/* Adds q and q q (q >= 0, or NaN) to k. Neumaier's test |s| >= |x| on sums
+ * of non-negative terms needs no absolute values (a NaN fails both forms). */
+static inline __attribute__((always_inline)) void ksum2_add(ksum2 *k, double q)
 {
-    double s = k->s, c = k->c;
-    double t = s + x;
-    if (s >= x)
-        c += (s - t) + x;
-    else
-        c += (x - t) + s;
-    k->s = t;
-    k->c = c;
-}
-
-static double ksum_value(const ksum *k)
-{
-    return k->s + k->c;
+#if defined(__SSE2__)
+    /* Both at once, branch-free: with s, x >= 0 the term of larger magnitude is
+     * max(x, s) = x > s ? x : s (MAXPD), the other min(x, s) = x < s ? x : s,
+     * as the test s >= x picks them (s = x: the same value either way; NaN:
+     * t is NaN and so is the compensation's increment either way). */
+    __m128d x = _mm_set_pd(q * q, q);
+    __m128d s = _mm_loadu_pd(k->s), c = _mm_loadu_pd(k->c);
+    __m128d t = _mm_add_pd(s, x);
+    __m128d big = _mm_max_pd(x, s), small = _mm_min_pd(x, s);
+    c = _mm_add_pd(c, _mm_add_pd(_mm_sub_pd(big, t), small));
+    _mm_storeu_pd(k->s, t);
+    _mm_storeu_pd(k->c, c);
+#else
+    const double x2[2] = { q, q * q };
+    for (int i = 0; i < 2; i++) {
+        double s = k->s[i], c = k->c[i], x = x2[i];
+        double t = s + x;
+        if (s >= x)
+            c += (s - t) + x;
+        else
+            c += (x - t) + s;
+        k->s[i] = t;
+        k->c[i] = c;
+    }
+#endif
 }
 
 typedef struct axis_state {
     cascade filter;
     double *ring;   /* the last win + 1 squared weighted samples */
     double full;    /* sum of the last win of them (weight 1) */
-    ksum sum2, sum4;
+    ksum2 sums;     /* of the squares and the fourth powers */
     double peak;
     double max_ms;  /* largest running mean square */
     int axis;       /* its index in the sample (0, 1, 2: x, y, z) */
@@ -434,7 +452,7 @@ void bs_comfort_reset(bs_comfort *c)
         cascade_reset(&a->filter);
         memset(a->ring, 0, c->len * sizeof *a->ring);
         a->full = 0;
-        a->sum2 = a->sum4 = (ksum){ 0, 0 };
+        a->sums = (ksum2){ { 0, 0 }, { 0, 0 } };
         a->peak = 0;
         a->max_ms = 0;
     }
@@ -443,6 +461,39 @@ void bs_comfort_reset(bs_comfort *c)
     c->n = 0;
 }
 
+#if defined(__GNUC__) && defined(__SSE2__)
+/* Two doubles in one SSE2 register: each lane does IEEE double arithmetic,
+ * exactly as the scalar operations would. */
+typedef double v2d __attribute__((vector_size(16)));
+
+/* The two doubles of q from byte offset off. */
+static inline v2d v2d_load(const biquad *q, size_t off)
+{
+    v2d v;
+    memcpy(&v, (const char *)q + off, sizeof v);
+    return v;
+}
+
+_Static_assert(offsetof(biquad, b2) == offsetof(biquad, b1) + sizeof(double) &&
+                   offsetof(biquad, a2) == offsetof(biquad, a1) + sizeof(double) &&
+                   offsetof(biquad, s2) == offsetof(biquad, s1) + sizeof(double) &&
+                   offsetof(biquad, mz) == offsetof(biquad, s2) + sizeof(double),
+               "biquad_step2 loads pairs of adjacent fields");
+
+/* One step of biquad q, cascade_step's body with the two state updates side
+ * by side: (b1, b2) x - (a1, a2) y + (s2, -0), the same operations in the same
+ * order (x + -0 is x for every x, NaN and -0 included). xx is (x, x); returns
+ * (y, y), the next stage's input. */
+static inline __attribute__((always_inline)) v2d biquad_step2(biquad *q, v2d xx)
+{
+    double y = q->b0 * xx[0] + q->s1;
+    v2d yy = { y, y };
+    v2d s = v2d_load(q, offsetof(biquad, b1)) * xx - v2d_load(q, offsetof(biquad, a1)) * yy +
+            v2d_load(q, offsetof(biquad, s2));
+    memcpy((char *)q + offsetof(biquad, s1), &s, sizeof s);
+    return yy;
+}
+#else
 /* One step of biquad q (cascade_step's body). */
 static inline double biquad_step(biquad *q, double x)
 {
@@ -451,30 +502,40 @@ static inline double biquad_step(biquad *q, double x)
     q->s2 = q->b2 * x - q->a2 * y;
     return y;
 }
+#endif
 
 /* cascade_step unrolled for the stage counts make_stages gives (1 to 4): n
  * stages, a constant where this is inlined, or n < 0 for f->n. */
 static inline __attribute__((always_inline)) double cascade_step_n(cascade *f, double x, int n)
 {
     biquad *q = f->q;
+#if defined(__GNUC__) && defined(__SSE2__)
+    /* each stage's (y, y) is the next one's (x, x) */
+    v2d xx = { x, x };
+#define STAGE(i) (xx = biquad_step2(&q[i], xx))
+#define OUT xx[0]
+#else
+#define STAGE(i) (x = biquad_step(&q[i], x))
+#define OUT x
+#endif
     switch (n < 0 ? f->n : n) {
     case 4:
-        x = biquad_step(&q[0], x);
-        x = biquad_step(&q[1], x);
-        x = biquad_step(&q[2], x);
-        return biquad_step(&q[3], x);
+        STAGE(0), STAGE(1), STAGE(2), STAGE(3);
+        return OUT;
     case 3:
-        x = biquad_step(&q[0], x);
-        x = biquad_step(&q[1], x);
-        return biquad_step(&q[2], x);
+        STAGE(0), STAGE(1), STAGE(2);
+        return OUT;
     case 2:
-        x = biquad_step(&q[0], x);
-        return biquad_step(&q[1], x);
+        STAGE(0), STAGE(1);
+        return OUT;
     case 1:
-        return biquad_step(&q[0], x);
+        STAGE(0);
+        return OUT;
     default:
         return cascade_step(f, x);
     }
+#undef STAGE
+#undef OUT
 }
 
 /* How a sample moves the running window. */
@@ -495,8 +556,7 @@ axis_push(const bs_comfort *c, axis_state *s, double x, size_t pos, size_t next,
     /* the same test as ay > peak || isnan(ay), tried only when ay <= peak fails */
     if (!(ay <= peak) && (ay > peak || isnan(ay)))
         s->peak = ay;
-    ksum_add_nonneg(&s->sum2, q);
-    ksum_add_nonneg(&s->sum4, q * q);
+    ksum2_add(&s->sums, q);
     double *r = s->ring;
     double full = s->full, fsample;
     if (ring == RING_SHORT) { /* the window is shorter than one sample */
@@ -635,7 +695,7 @@ void bs_comfort_get(const bs_comfort *c, bs_comfort_result *res)
             continue;
         const axis_state *s = &c->ax[j];
         bs_comfort_metrics *m = &res->axis[j];
-        double s2 = ksum_value(&s->sum2), s4 = ksum_value(&s->sum4);
+        double s2 = s->sums.s[0] + s->sums.c[0], s4 = s->sums.s[1] + s->sums.c[1];
         m->peak = s->peak;
         m->rms = sqrt(s2 / (double)c->n);
         m->mtvv = sqrt(s->max_ms);
