@@ -3,8 +3,8 @@
  * the published rule of thumb DRI = 3.96 per m/s of velocity change, a
  * half-sine pulse against an independent numerical solution (GSL rk8pd at
  * tight tolerance), exactness for piecewise-linear input, convergence with
- * the sample rate, linearity and time invariance, streaming = batch, and
- * every error path. */
+ * the sample rate, linearity and time invariance, streaming = batch, every
+ * error path, and the skipped root searches against a search at every step. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -17,7 +17,10 @@
 #include <cmocka.h>
 
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_matrix.h>
 #include <gsl/gsl_odeiv2.h>
+#include <gsl/gsl_poly.h>
 
 #include "bumpsim/dri.h"
 
@@ -495,6 +498,123 @@ static void test_errors(void **state)
     assert_non_null(strstr(err.message, "sample 1"));
 }
 
+/* ---- the same recurrence with GSL's root search at every step ---- */
+
+/* dri.c's step, written out again with gsl_poly_solve_quadratic called at
+ * every step (bs_dri_push skips the call where no root can be in the step)
+ * and the time of each step worked out before the search, as dri.c did before
+ * it skipped anything. */
+typedef struct full_dri {
+    double h, phi[2][2], g0[2], g1[2];
+    double x[2], u;
+    size_t n;
+    double max_c, t_c, max_e, t_e;
+} full_dri;
+
+static void full_note(full_dri *d, double delta, double t)
+{
+    if (delta > d->max_c || (isnan(delta) && !isnan(d->max_c))) {
+        d->max_c = delta;
+        d->t_c = t;
+    }
+    if (-delta > d->max_e || (isnan(delta) && !isnan(d->max_e))) {
+        d->max_e = -delta;
+        d->t_e = t;
+    }
+}
+
+static void full_init(full_dri *d, double rate)
+{
+    const bs_dri_def def = bs_dri_def_default();
+    memset(d, 0, sizeof *d);
+    d->h = 1.0 / rate;
+    gsl_matrix *m = gsl_matrix_calloc(4, 4), *em = gsl_matrix_alloc(4, 4);
+    const double w = def.omega_n, h = d->h;
+    gsl_matrix_set(m, 0, 1, h);
+    gsl_matrix_set(m, 1, 0, -w * w * h);
+    gsl_matrix_set(m, 1, 1, -2 * def.zeta * w * h);
+    gsl_matrix_set(m, 1, 2, h);
+    gsl_matrix_set(m, 2, 3, h);
+    assert_int_equal(gsl_linalg_exponential_ss(m, em, GSL_PREC_DOUBLE), GSL_SUCCESS);
+    for (int i = 0; i < 2; i++) {
+        for (int j = 0; j < 2; j++)
+            d->phi[i][j] = gsl_matrix_get(em, (size_t)i, (size_t)j);
+        d->g0[i] = gsl_matrix_get(em, (size_t)i, 2);
+        d->g1[i] = gsl_matrix_get(em, (size_t)i, 3) / d->h;
+    }
+    gsl_matrix_free(m);
+    gsl_matrix_free(em);
+}
+
+static void full_push(full_dri *d, double a_z)
+{
+    if (d->n == 0) {
+        d->u = a_z;
+        d->n = 1;
+        return;
+    }
+    const double h = d->h, t0 = (double)(d->n - 1) * h;
+    const double x0 = d->x[0], v0 = d->x[1];
+    const double du = a_z - d->u;
+    double x1 = d->phi[0][0] * x0 + d->phi[0][1] * v0 + d->g0[0] * d->u + d->g1[0] * du;
+    double v1 = d->phi[1][0] * x0 + d->phi[1][1] * v0 + d->g0[1] * d->u + d->g1[1] * du;
+    double a = 2 * (x0 - x1) + h * (v0 + v1);
+    double b = 3 * (x1 - x0) - h * (2 * v0 + v1);
+    double c = h * v0;
+    double r[2];
+    int nr = gsl_poly_solve_quadratic(3 * a, 2 * b, c, &r[0], &r[1]);
+    for (int i = 0; i < nr; i++)
+        if (r[i] > 0 && r[i] < 1) {
+            double s = r[i];
+            full_note(d, ((a * s + b) * s + c) * s + x0, t0 + s * h);
+        }
+    full_note(d, x1, t0 + h);
+    d->x[0] = x1;
+    d->x[1] = v1;
+    d->u = a_z;
+    d->n++;
+}
+
+/* bs_dri_push's skipped root searches change nothing: its running extremes
+ * and their times equal, bit for bit after every sample, those of the same
+ * recurrence searching every step (full_push), on a growing oscillation with
+ * noise (new extremes between samples all along) at every scale from 1e-160
+ * to 1e160 (the skip's range guard, 1e-150 to 1e150, on both sides) and at
+ * 200 Hz and 2 kHz. */
+static void test_skipped_root_search(void **state)
+{
+    (void)state;
+    const double rates[] = { 200, 2000 };
+    uint64_t rs = 0x9e3779b97f4a7c15u;
+    for (size_t ri = 0; ri < sizeof rates / sizeof rates[0]; ri++)
+        for (int e = -160; e <= 160; e += 20) {
+            const double rate = rates[ri], scale = pow(10, e);
+            bs_dri *p = bs_dri_create(NULL, rate, NULL);
+            assert_non_null(p);
+            full_dri f;
+            full_init(&f, rate);
+            const size_t n = (size_t)(1.5 * rate);
+            for (size_t i = 0; i < n; i++) {
+                rs ^= rs << 13;
+                rs ^= rs >> 7;
+                rs ^= rs << 17;
+                double noise = (double)(rs >> 11) / 9007199254740992.0 - 0.5;
+                double t = (double)i / rate;
+                double u = scale * (t * 40 * sin(2 * M_PI * 6 * t) + 2 * noise);
+                bs_dri_push(p, u);
+                full_push(&f, u);
+                bs_dri_result res;
+                bs_dri_get(p, &res);
+                assert_memory_equal(&res.max_compression_m, &f.max_c, sizeof f.max_c);
+                assert_memory_equal(&res.t_peak_s, &f.t_c, sizeof f.t_c);
+                assert_memory_equal(&res.max_extension_m, &f.max_e, sizeof f.max_e);
+                assert_memory_equal(&res.t_extension_s, &f.t_e, sizeof f.t_e);
+            }
+            assert_true(f.max_c > 0 && f.max_e > 0);
+            bs_dri_free(p);
+        }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -508,6 +628,7 @@ int main(void)
         cmocka_unit_test(test_streaming),
         cmocka_unit_test(test_other_parameters),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_skipped_root_search),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
