@@ -21,38 +21,70 @@
 
 /* ------------------------------------------------------------ numbers */
 
-/* 5^k << t_k for 0 <= k <= 27, t_k the shift that sets bit 63 (5^27 <
- * 2^63, so every entry is 5^k exactly), and POW5_SH[k] = t_k - k. Generated
- * with Python: p = 5**k; t = 63 - (p.bit_length() - 1); (p << t, t - k). */
-static const uint64_t POW5N[28] = {
-    0x8000000000000000u, 0xa000000000000000u, 0xc800000000000000u, 0xfa00000000000000u,
-    0x9c40000000000000u, 0xc350000000000000u, 0xf424000000000000u, 0x9896800000000000u,
-    0xbebc200000000000u, 0xee6b280000000000u, 0x9502f90000000000u, 0xba43b74000000000u,
-    0xe8d4a51000000000u, 0x9184e72a00000000u, 0xb5e620f480000000u, 0xe35fa931a0000000u,
-    0x8e1bc9bf04000000u, 0xb1a2bc2ec5000000u, 0xde0b6b3a76400000u, 0x8ac7230489e80000u,
-    0xad78ebc5ac620000u, 0xd8d726b7177a8000u, 0x878678326eac9000u, 0xa968163f0a57b400u,
-    0xd3c21bcecceda100u, 0x84595161401484a0u, 0xa56fa5b99019a5c8u, 0xcecb8f27f4200f3au};
-static const signed char POW5_SH[28] = {63, 60, 57, 54, 50, 47, 44, 40, 37, 34,
-                                        30, 27, 24, 20, 17, 14, 10, 7,  4,  0,
-                                        -3, -6, -10, -13, -16, -20, -23, -26};
-
-/* Per binary exponent of the exact path (biased exponents 960 .. 1052,
- * 2^-63 <= |v| < 2^30): k = 8 - floor((be - 1023) log10 2), the power of
- * ten to scale by first, and be - 985 - POW5_SH[k], the shift that puts
- * the binary point of the product's top word at bit 26 (see put9).
- * Generated with Python from the same formulas; tests/test_output.c checks
- * the text in every binade. */
-static const unsigned char BINADE_K[93] = {
-    27, 27, 27, 27, 26, 26, 26, 25, 25, 25, 24, 24, 24, 24, 23, 23, 23, 22, 22, 22, 21, 21, 21, 21,
-    20, 20, 20, 19, 19, 19, 18, 18, 18, 18, 17, 17, 17, 16, 16, 16, 15, 15, 15, 15, 14, 14, 14, 13,
-    13, 13, 12, 12, 12, 12, 11, 11, 11, 10, 10, 10, 9, 9, 9, 8, 8, 8, 8, 7, 7, 7, 6, 6,
-    6, 5, 5, 5, 5, 4, 4, 4, 3, 3, 3, 2, 2, 2, 2, 1, 1, 1, 0, 0, 0
-};
-static const unsigned char BINADE_SHIFT[93] = {
-    1, 2, 3, 4, 2, 3, 4, 2, 3, 4, 1, 2, 3, 4, 2, 3, 4, 2, 3, 4, 1, 2, 3, 4,
-    2, 3, 4, 2, 3, 4, 1, 2, 3, 4, 2, 3, 4, 2, 3, 4, 1, 2, 3, 4, 2, 3, 4, 2,
-    3, 4, 1, 2, 3, 4, 2, 3, 4, 2, 3, 4, 1, 2, 3, 1, 2, 3, 4, 2, 3, 4, 1, 2,
-    3, 1, 2, 3, 4, 2, 3, 4, 1, 2, 3, 1, 2, 3, 4, 2, 3, 4, 2, 3, 4
+/* The exact path covers the binades 2^-61 <= |v| < 2^30 (biased exponents
+ * 962 .. 1052). For each, with e = floor((be - 1023) log10 2) (BINADE_E,
+ * the decimal exponent of its smallest value or one less) and k = 8 - e:
+ * BINADE_P5[i] = 5^k 2^(be + k - 989) and BINADE_P5_1[i] = the same for
+ * k - 1 (BINADE_P5[i] / 10; 0 where that is not an integer or k = 0).
+ * Each fits in 64 bits and is exact, and the top word of its product with
+ * the mantissa left-justified in 64 bits is |v| 10^k 2^33 rounded down:
+ * the binary point at bit 33, no shift (see put9). Generated with Python:
+ * e = floor((be - 1023) log10 2), checked with exact fractions;
+ * c = be + k - 989; (5**k << c, 5**(k - 1) << (c - 1) if k and c else 0).
+ * tests/test_output.c checks the text in every binade. */
+static const uint64_t BINADE_P5[91] = {
+    0x6765c793fa10079du, 0xcecb8f27f4200f3au, 0x295be96e64066972u, 0x52b7d2dcc80cd2e4u,
+    0xa56fa5b99019a5c8u, 0x2116545850052128u, 0x422ca8b0a00a4250u, 0x84595161401484a0u,
+    0x1a784379d99db420u, 0x34f086f3b33b6840u, 0x69e10de76676d080u, 0xd3c21bcecceda100u,
+    0x2a5a058fc295ed00u, 0x54b40b1f852bda00u, 0xa968163f0a57b400u, 0x21e19e0c9bab2400u,
+    0x43c33c1937564800u, 0x878678326eac9000u, 0x1b1ae4d6e2ef5000u, 0x3635c9adc5dea000u,
+    0x6c6b935b8bbd4000u, 0xd8d726b7177a8000u, 0x2b5e3af16b188000u, 0x56bc75e2d6310000u,
+    0xad78ebc5ac620000u, 0x22b1c8c1227a0000u, 0x4563918244f40000u, 0x8ac7230489e80000u,
+    0x1bc16d674ec80000u, 0x3782dace9d900000u, 0x6f05b59d3b200000u, 0xde0b6b3a76400000u,
+    0x2c68af0bb1400000u, 0x58d15e1762800000u, 0xb1a2bc2ec5000000u, 0x2386f26fc1000000u,
+    0x470de4df82000000u, 0x8e1bc9bf04000000u, 0x1c6bf52634000000u, 0x38d7ea4c68000000u,
+    0x71afd498d0000000u, 0xe35fa931a0000000u, 0x2d79883d20000000u, 0x5af3107a40000000u,
+    0xb5e620f480000000u, 0x246139ca80000000u, 0x48c2739500000000u, 0x9184e72a00000000u,
+    0x1d1a94a200000000u, 0x3a35294400000000u, 0x746a528800000000u, 0xe8d4a51000000000u,
+    0x2e90edd000000000u, 0x5d21dba000000000u, 0xba43b74000000000u, 0x2540be4000000000u,
+    0x4a817c8000000000u, 0x9502f90000000000u, 0x1dcd650000000000u, 0x3b9aca0000000000u,
+    0x7735940000000000u, 0x17d7840000000000u, 0x2faf080000000000u, 0x5f5e100000000000u,
+    0xbebc200000000000u, 0x2625a00000000000u, 0x4c4b400000000000u, 0x9896800000000000u,
+    0x1e84800000000000u, 0x3d09000000000000u, 0x7a12000000000000u, 0x186a000000000000u,
+    0x30d4000000000000u, 0x61a8000000000000u, 0xc350000000000000u, 0x2710000000000000u,
+    0x4e20000000000000u, 0x9c40000000000000u, 0x1f40000000000000u, 0x3e80000000000000u,
+    0x7d00000000000000u, 0x1900000000000000u, 0x3200000000000000u, 0x6400000000000000u,
+    0xc800000000000000u, 0x2800000000000000u, 0x5000000000000000u, 0xa000000000000000u,
+    0x2000000000000000u, 0x4000000000000000u, 0x8000000000000000u};
+static const uint64_t BINADE_P5_1[91] = {
+    0x0000000000000000u, 0x14adf4b7320334b9u, 0x0422ca8b0a00a425u, 0x084595161401484au,
+    0x108b2a2c28029094u, 0x034f086f3b33b684u, 0x069e10de76676d08u, 0x0d3c21bcecceda10u,
+    0x02a5a058fc295ed0u, 0x054b40b1f852bda0u, 0x0a968163f0a57b40u, 0x152d02c7e14af680u,
+    0x043c33c193756480u, 0x0878678326eac900u, 0x10f0cf064dd59200u, 0x03635c9adc5dea00u,
+    0x06c6b935b8bbd400u, 0x0d8d726b7177a800u, 0x02b5e3af16b18800u, 0x056bc75e2d631000u,
+    0x0ad78ebc5ac62000u, 0x15af1d78b58c4000u, 0x04563918244f4000u, 0x08ac7230489e8000u,
+    0x1158e460913d0000u, 0x03782dace9d90000u, 0x06f05b59d3b20000u, 0x0de0b6b3a7640000u,
+    0x02c68af0bb140000u, 0x058d15e176280000u, 0x0b1a2bc2ec500000u, 0x16345785d8a00000u,
+    0x0470de4df8200000u, 0x08e1bc9bf0400000u, 0x11c37937e0800000u, 0x038d7ea4c6800000u,
+    0x071afd498d000000u, 0x0e35fa931a000000u, 0x02d79883d2000000u, 0x05af3107a4000000u,
+    0x0b5e620f48000000u, 0x16bcc41e90000000u, 0x048c273950000000u, 0x09184e72a0000000u,
+    0x12309ce540000000u, 0x03a3529440000000u, 0x0746a52880000000u, 0x0e8d4a5100000000u,
+    0x02e90edd00000000u, 0x05d21dba00000000u, 0x0ba43b7400000000u, 0x174876e800000000u,
+    0x04a817c800000000u, 0x09502f9000000000u, 0x12a05f2000000000u, 0x03b9aca000000000u,
+    0x0773594000000000u, 0x0ee6b28000000000u, 0x02faf08000000000u, 0x05f5e10000000000u,
+    0x0bebc20000000000u, 0x02625a0000000000u, 0x04c4b40000000000u, 0x0989680000000000u,
+    0x1312d00000000000u, 0x03d0900000000000u, 0x07a1200000000000u, 0x0f42400000000000u,
+    0x030d400000000000u, 0x061a800000000000u, 0x0c35000000000000u, 0x0271000000000000u,
+    0x04e2000000000000u, 0x09c4000000000000u, 0x1388000000000000u, 0x03e8000000000000u,
+    0x07d0000000000000u, 0x0fa0000000000000u, 0x0320000000000000u, 0x0640000000000000u,
+    0x0c80000000000000u, 0x0280000000000000u, 0x0500000000000000u, 0x0a00000000000000u,
+    0x1400000000000000u, 0x0400000000000000u, 0x0800000000000000u, 0x1000000000000000u,
+    0x0000000000000000u, 0x0000000000000000u, 0x0000000000000000u};
+static const signed char BINADE_E[91] = {
+    -19, -19, -18, -18, -18, -17, -17, -17, -16, -16, -16, -16, -15, -15, -15, -14, -14, -14, -13, -13, -13, -13, -12, -12,
+    -12, -11, -11, -11, -10, -10, -10, -10, -9, -9, -9, -8, -8, -8, -7, -7, -7, -7, -6, -6, -6, -5, -5, -5,
+    -4, -4, -4, -4, -3, -3, -3, -2, -2, -2, -1, -1, -1, 0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 3,
+    3, 3, 3, 4, 4, 4, 5, 5, 5, 6, 6, 6, 6, 7, 7, 7, 8, 8, 8
 };
 
 /* "00" "01" ... "99": two digits a lookup (the exponent). */
@@ -73,96 +105,101 @@ static const char DIGITS4[40001] = D4_3("0") D4_3("1") D4_3("2") D4_3("3") D4_3(
 #undef D4_2
 #undef D4_3
 
-/* The eight decimal digits of v < 10^8 as characters, the most significant
- * in the lowest byte: two lookups of four. */
-static inline uint64_t digits8(uint32_t v)
+/* %.9g of the double whose bits are bits, at p; returns the end. */
+static __attribute__((noinline, cold)) char *put9_printf(char *p, uint64_t bits)
 {
-    uint32_t hi = v / 10000, lo = v - 10000 * hi;
-    uint32_t a, b;
-    memcpy(&a, DIGITS4 + 4 * hi, 4);
-    memcpy(&b, DIGITS4 + 4 * lo, 4);
-    return a | (uint64_t)b << 32;
+    double v;
+    memcpy(&v, &bits, sizeof v);
+    return p + snprintf(p, 32, "%.9g", v);
 }
 
-/* Writes v with 9 significant digits, exactly as %.9g (see output.h), at p
+/* Writes the double whose bits are bits with 9 significant digits, exactly
+ * as %.9g (see output.h), at p
  * (32 chars of room; no terminating NUL) and returns the end. For
- * 2^-63 <= |v| < 2^30 the digits are m = round(|v| 10^(8-e)) to nearest,
+ * 2^-61 <= |v| < 2^30 the digits are m = round(|v| 10^(8-e)) to nearest,
  * ties to even, on the exact value, as glibc's printf rounds: |v| = M 2^E
- * with M the 53-bit mantissa, 10^k = 5^k 2^k, and 5^k (k <= 27) is exact in
- * 64 bits, so the 117-bit product M 5^k holds the value exactly; its top
- * word, shifted to a fixed binary point (bit 26), gives the integer part,
- * the bits below it and the low word the exact fraction.
- * The decimal exponent e comes from the binary one (floor(j log10 2), in
- * BINADE_K) and is one more when the integer part reaches 10^9. Other
+ * with M the 53-bit mantissa; M 2^11 (M left-justified in 64 bits) times
+ * the binade's exact 5^k 2^c (BINADE_P5) is |v| 10^k 2^33 2^64 exactly, so
+ * the product's top word w is |v| 10^k with its binary point at bit 33
+ * (the integer part below 2 10^9 < 2^31, as |v| < 2 10^(e+1)) and the bits
+ * of w below the point and the low word the exact fraction.
+ * The decimal exponent e comes from the binary one (BINADE_E) and is one
+ * more when the rounded integer part reaches 10^9 (then the product with
+ * 5^(k-1) 2^(c-1), which cannot round up to 10^9 again). Other
  * magnitudes, NaN and infinities go to snprintf. Inlined into the row
  * writers. */
-static inline __attribute__((always_inline)) char *put9(char *p, double v)
+static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
 {
-    uint64_t bits;
-    memcpy(&bits, &v, sizeof bits);
-    uint64_t ab = bits & 0x7FFFFFFFFFFFFFFFu;
-    if (ab == 0) {
+    uint64_t ab2 = bits << 1; /* |v|'s bits, shifted up one */
+    if (ab2 == 0) {
         *p = '0';
         return p + 1;
     }
-    int be = (int)(ab >> 52); /* biased exponent: |v| in [2^(be-1023), 2^(be-1022)) */
-    if ((unsigned)(be - 960) > 92) /* outside 2^-63 <= |v| < 2^30, or NaN, or infinite */
-        return p + snprintf(p, 32, "%.9g", v);
-    int k = BINADE_K[be - 960];
-    int e = 8 - k; /* floor((be - 1023) log10 2): the decimal exponent or one less */
-    uint64_t mant = ab - ((uint64_t)(be - 1) << 52); /* the fraction with its hidden bit */
-    /* |v| 10^k = (hi 2^64 + lo) 2^-(64 + r) with hi:lo = mant 5^k 2^t_k and
-     * r = 1011 - be + t_k - k (18 <= r <= 26, also for k - 1 in the binades
-     * holding a power of ten, the only ones that take the second product
-     * below); w = hi << (26 - r) puts the
-     * binary point at bit 26: |v| 10^k = (w + lo 2^-(64 - 26 + r)) 2^-26 */
-    unsigned __int128 prod = (unsigned __int128)mant * POW5N[k];
-    uint64_t w = (uint64_t)(prod >> 64) << BINADE_SHIFT[be - 960];
-    if (w >= (uint64_t)1000000000 << 26) { /* |v| 10^k >= 10^9: e one more */
-        if (k == 0) /* 10^9 <= |v| < 2^30 */
-            return p + snprintf(p, 32, "%.9g", v);
-        k--;
+    unsigned bi = (unsigned)(ab2 >> 53) - 962u; /* the binade, biased exponent less 962 */
+    if (__builtin_expect(bi > 90, 0)) /* outside 2^-61 <= |v| < 2^30, or NaN, or infinite */
+        return put9_printf(p, bits);
+    long e = BINADE_E[bi];
+    uint64_t mant = (bits << 11) | (uint64_t)1 << 63; /* the mantissa, left-justified */
+    unsigned __int128 prod = (unsigned __int128)mant * BINADE_P5[bi];
+    uint64_t w = (uint64_t)(prod >> 64); /* |v| 10^k, the binary point at bit 33 */
+    const uint64_t half = (uint64_t)1 << 32;
+    uint64_t r = w + half; /* rounded half up: no overflow, w < 2 10^9 2^33 */
+    uint32_t m = (uint32_t)(r >> 33);
+    if (__builtin_expect(m >= 1000000000u, 0)) {
+        /* |v| 10^k rounds to 10^9 or more: one digit fewer after the point */
+        uint64_t p5 = BINADE_P5_1[bi];
+        if (p5 == 0) /* 10^9 - 0.5 <= |v| < 2^30, or a binade without it (none holds such values) */
+            return put9_printf(p, bits);
         e++;
-        prod = (unsigned __int128)mant * POW5N[k];
-        w = (uint64_t)(prod >> 64) << (be - 985 - POW5_SH[k]);
+        prod = (unsigned __int128)mant * p5;
+        w = (uint64_t)(prod >> 64);
+        m = (uint32_t)((w + half) >> 33);
     }
-    /* rounded half up, then a tie (the fraction exactly one half: the bits
-     * of w below the point 10...0 and lo zero) back to the even one */
-    uint32_t m = (uint32_t)((w + ((uint64_t)1 << 25)) >> 26);
-    if ((w & (((uint64_t)1 << 26) - 1)) == (uint64_t)1 << 25 && (uint64_t)prod == 0)
+    /* a tie (the fraction exactly one half: the bits of w below the point
+     * 10...0 and the low word zero) goes back to the even one */
+    if (__builtin_expect((uint32_t)w == 0, 0) && (w & half) && (uint64_t)prod == 0)
         m &= ~1u;
-    if (m == 1000000000u) { /* 999999999.5 and up: the next power of ten */
-        m = 100000000u;
-        e++;
-    }
-    uint32_t d0 = m / 100000000u;
-    uint64_t dw = digits8(m - 100000000u * d0);
-    /* significant digits: 9 less the trailing zeros (the high '0' bytes) */
-    int nd = 9;
-    if ((dw >> 56) == '0') {
+    uint32_t d0 = m / 100000000u, r8 = m - 100000000u * d0;
+    /* r8 / 10000 for r8 < 10^8: 109951163 = ceil(2^40 / 10^4), exact below
+     * 2^40 / (109951163 10^4 - 2^40) = 4.9e8 */
+    size_t hi = (size_t)(((uint64_t)r8 * 109951163u) >> 40), lo = r8 - 10000 * hi;
+    uint32_t da, db; /* digits 2-5 and 6-9, the first in the lowest byte */
+    memcpy(&da, DIGITS4 + 4 * hi, 4);
+    memcpy(&db, DIGITS4 + 4 * lo, 4);
+    uint64_t dw = da | (uint64_t)db << 32;
+    /* significant digits: 9 less the trailing zeros (the high '0' bytes;
+     * db's high byte is '0' when db < '1' 2^24, its other bytes digits) */
+    long nd = 9;
+    if (db < 0x31000000u) {
         uint64_t z = dw ^ 0x3030303030303030u;
         nd = z ? 2 + ((63 ^ __builtin_clzll(z)) >> 3) : 1;
     }
     char c0 = (char)('0' + d0);
     *p = '-';
     p += bits >> 63;
-    if ((unsigned)e < 9) { /* 1 <= |v| < 10^9: e + 1 digits before the point */
+    if ((unsigned long)e < 8) {
+        /* 1 <= |v| < 10^8: e + 1 digits before the point, then, if nd >
+         * e + 1, the point and the rest (written in any case, past the end
+         * when there are none: at most 19 chars) */
         p[0] = c0;
         memcpy(p + 1, &dw, 8);
-        if (nd > e + 1) { /* then e <= 7: the digits after the point */
-            p[e + 1] = '.';
-            uint64_t frac = dw >> (8 * e);
-            memcpy(p + e + 2, &frac, 8);
-            return p + nd + 1;
-        }
-        return p + e + 1;
+        p[e + 1] = '.';
+        uint64_t frac = dw >> (8 * e);
+        memcpy(p + e + 2, &frac, 8);
+        long ni = e + 1, nf = nd + 1; /* the lengths without, with a point */
+        return p + (nd > ni ? nf : ni);
     }
-    if (e < 0 && e >= -4) { /* "0." and -e - 1 zeros, then the digits */
-        memcpy(p, "0.000", 5);
+    if ((unsigned)(e + 4) < 4) { /* -4 <= e <= -1: "0." and -e - 1 zeros, then the digits */
+        memcpy(p, "0.000000", 8);
         p += 1 - e;
         *p = c0;
         memcpy(p + 1, &dw, 8);
         return p + nd;
+    }
+    if (e == 8) { /* 10^8 <= |v| < 10^9: nine digits, no point */
+        p[0] = c0;
+        memcpy(p + 1, &dw, 8);
+        return p + 9;
     }
     /* -19 <= e <= -5 or e = 9 */
     p[0] = c0;
@@ -175,9 +212,17 @@ static inline __attribute__((always_inline)) char *put9(char *p, double v)
     return p + 4;
 }
 
+/* put9 of *v, its bits read straight into an integer register. */
+static inline __attribute__((always_inline)) char *put9p(char *p, const double *v)
+{
+    uint64_t bits;
+    memcpy(&bits, v, sizeof bits);
+    return put9(p, bits);
+}
+
 int bs_format_number(char *buf, double v)
 {
-    char *end = put9(buf, v);
+    char *end = put9p(buf, &v);
     *end = '\0';
     return (int)(end - buf);
 }
@@ -186,7 +231,7 @@ size_t bs_format_row(char *buf, const double *v, size_t n, char sep, char end)
 {
     char *p = buf;
     for (size_t i = 0; i < n; i++) {
-        p = put9(p, v[i]);
+        p = put9p(p, v + i);
         *p++ = i + 1 < n ? sep : end;
     }
     return (size_t)(p - buf);
@@ -332,9 +377,9 @@ static bs_status write_text(const char *path, const char *text, bs_error *err)
 }
 
 /* Appends a number and a separator to a line buffer. */
-static inline char *put_num(char *p, double v, char sep)
+static inline char *put_num(char *p, const double *v, char sep)
 {
-    p = put9(p, v);
+    p = put9p(p, v);
     *p++ = sep;
     return p;
 }
@@ -355,7 +400,7 @@ static char *put_num_cached(char *p, double v, char sep, num_cache *c)
         memcpy(p, c->text, sizeof c->text);
         p += c->len;
     } else {
-        char *end = put9(p, v);
+        char *end = put9(p, bits);
         memcpy(c->text, p, sizeof c->text);
         c->bits = bits;
         c->len = (int)(end - p);
@@ -387,18 +432,18 @@ bs_status bs_write_series_csv(const char *path, const bs_series *s, bs_error *er
     char *p = block;
     num_cache speed = {0, -1, {0}};
     for (size_t i = 0; i < s->n; i++) {
-        p = put_num(p, s->t[i], ',');
-        p = put_num(p, s->x[i], ',');
+        p = put_num(p, s->t + i, ',');
+        p = put_num(p, s->x + i, ',');
         p = put_num_cached(p, s->v[i], ',', &speed);
-        p = put_num(p, s->zb[i], ',');
-        p = put_num(p, s->zw[i], ',');
-        p = put_num(p, s->azb[i], ',');
-        p = put_num(p, s->axb[i], ',');
-        p = put_num(p, s->azw[i], ',');
-        p = put_num(p, s->fx[i], ',');
-        p = put_num(p, s->fz[i], ',');
-        p = put_num(p, s->susp[i], ',');
-        p = put_num(p, s->tdefl[i], ',');
+        p = put_num(p, s->zb + i, ',');
+        p = put_num(p, s->zw + i, ',');
+        p = put_num(p, s->azb + i, ',');
+        p = put_num(p, s->axb + i, ',');
+        p = put_num(p, s->azw + i, ',');
+        p = put_num(p, s->fx + i, ',');
+        p = put_num(p, s->fz + i, ',');
+        p = put_num(p, s->susp + i, ',');
+        p = put_num(p, s->tdefl + i, ',');
         p += put_int(p, s->contact[i]);
         *p++ = '\n';
         if (p > block + (BLOCK_ROWS - 1) * ROW_MAX) {
@@ -427,7 +472,7 @@ bs_status bs_write_channels_csv(const char *path, const bs_channels *c, bs_error
     for (size_t i = 0; i < c->n; i++) {
         char *p = line;
         for (size_t k = 0; k < c->ncol; k++)
-            p = put_num(p, c->col[k][i], k + 1 < c->ncol ? ',' : '\n');
+            p = put_num(p, c->col[k] + i, k + 1 < c->ncol ? ',' : '\n');
         fwrite(line, 1, (size_t)(p - line), fp);
     }
     free(line);

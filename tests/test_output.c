@@ -51,7 +51,8 @@ static uint64_t xorshift64(uint64_t *x)
  * neighbours), exact ties at the ninth digit (rounded to even by printf:
  * 2^-14 = 6.103515625e-05 down to ...562, 12345678.25, 617283943.5,
  * 1234567885; and near ties that are not: 1.0000000005), subnormals, the
- * extremes,
+ * extremes, the edge of the exact path at 2^-61 (below it snprintf), the
+ * carry from 8 to 9 integer digits and ties among 9 integer digits,
  * signed zeros, NaN and infinities. */
 static void test_format_number(void **state)
 {
@@ -65,7 +66,10 @@ static void test_format_number(void **state)
         0.0369188179, 5e-324, 2.2250738585072009e-308, 2.2250738585072014e-308, 1e300,
         -1e-300, 1.7976931348623157e308, 0.30000000000000004, 1, -1, 10, 2.5e-5, 3e8,
         0x1p-63, 0x1.fffffffffffffp-64, 0x1.0000000000001p-63, 0x1p30, 0x1.fffffffffffffp29,
-        1e-19, 1.08420217e-19, 1e-20, 1073741823.5, 536870912, 0x1.fffffffffffffp-1, 0.0,
+        1e-19, 1.08420217e-19, 1e-20, 1073741823.5, 536870912, 0x1.fffffffffffffp-1,
+        0x1p-61, 0x1.fffffffffffffp-62, 0x1.0000000000001p-61, 0x1.fffffffffffffp-61, 0x1p-60,
+        99999999.5, 99999999.4, 12345678, 100000000, 123456789.5, 123456788.5, 10000000.5,
+        0.0,
         -0.0, NAN, -NAN, INFINITY, -INFINITY};
     for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++) {
         assert_true(same_as_printf(vals[i]));
@@ -182,6 +186,60 @@ static void test_format_number_every_exponent(void **state)
         assert_true(same_as_printf(p10));
         assert_true(same_as_printf(nextafter(p10, 0)));
         assert_true(same_as_printf(nextafter(p10, INFINITY)));
+    }
+}
+
+/* bs_format_row: the same text as bs_format_number on each value, joined
+ * by sep and ended by end, for rows of 1 to 16 values of every layout
+ * (integers, 1 to 9 integer digits with and without fraction, 0.000ddd,
+ * exponents, zeros, NaN, infinities), and nothing written past the 32 n
+ * chars it may use. */
+static void test_format_row(void **state)
+{
+    (void)state;
+    uint64_t x = 0x2545F4914F6CDD1Du;
+    double v[16];
+    char got[16 * 32 + 64], want[16 * 40];
+    for (long it = 0; it < 200000; it++) {
+        size_t n = 1 + xorshift64(&x) % 16;
+        for (size_t i = 0; i < n; i++) {
+            uint64_t b = xorshift64(&x);
+            switch (b % 6) {
+            case 0: /* an integer, 1 to 10 digits */
+                v[i] = (double)((b >> 8) % (uint64_t)pow(10, 1 + (int)((b >> 4) % 10)));
+                break;
+            case 1: /* a short decimal of every magnitude the layouts meet */
+                v[i] = (double)((b >> 8) % 100000) * pow(10, (int)((b >> 40) % 24) - 16);
+                break;
+            case 2: { /* random bits in the exact path's binades */
+                int be = 960 + (int)((b >> 52) % 93);
+                b = (b & 0x800FFFFFFFFFFFFFu) | ((uint64_t)be << 52);
+                memcpy(&v[i], &b, sizeof b);
+                break;
+            }
+            case 3: /* random bits anywhere */
+                memcpy(&v[i], &b, sizeof b);
+                break;
+            case 4:
+                v[i] = (b >> 8) % 3 == 0 ? 0.0 : (b >> 8) % 3 == 1 ? -0.0 : INFINITY;
+                break;
+            default: /* 1 <= |v| < 10^9 with a fraction */
+                v[i] = ldexp((double)(b >> 11), -(int)((b >> 3) % 53)) * ((b & 1) ? -1 : 1);
+                break;
+            }
+        }
+        char sep = it % 2 ? ',' : ' ', end = it % 3 ? '\n' : ' ';
+        memset(got, 'x', sizeof got);
+        size_t len = bs_format_row(got, v, n, sep, end);
+        size_t wl = 0;
+        for (size_t i = 0; i < n; i++) {
+            wl += (size_t)bs_format_number(want + wl, v[i]);
+            want[wl++] = i + 1 < n ? sep : end;
+        }
+        assert_int_equal(len, wl);
+        assert_memory_equal(got, want, wl);
+        for (size_t i = 32 * n; i < sizeof got; i++)
+            assert_true(got[i] == 'x');
     }
 }
 
@@ -392,6 +450,7 @@ int main(void)
         cmocka_unit_test(test_format_number),
         cmocka_unit_test(test_format_number_random),
         cmocka_unit_test(test_format_number_every_exponent),
+        cmocka_unit_test(test_format_row),
         cmocka_unit_test(test_series_csv_text),
         cmocka_unit_test(test_study_files),
         cmocka_unit_test(test_output_dir_lock),
