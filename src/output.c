@@ -144,7 +144,7 @@ static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
     uint64_t w = (uint64_t)(prod >> 64); /* |v| 10^k, the binary point at bit 33 */
     const uint64_t half = (uint64_t)1 << 32;
     uint64_t r = w + half; /* rounded half up: no overflow, w < 2 10^9 2^33 */
-    uint32_t m = (uint32_t)(r >> 33);
+    uint64_t m = r >> 33;
     if (__builtin_expect(m >= 1000000000u, 0)) {
         /* |v| 10^k rounds to 10^9 or more: one digit fewer after the point */
         uint64_t p5 = BINADE_P5_1[bi];
@@ -153,16 +153,20 @@ static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
         e++;
         prod = (unsigned __int128)mant * p5;
         w = (uint64_t)(prod >> 64);
-        m = (uint32_t)((w + half) >> 33);
+        m = (w + half) >> 33;
     }
     /* a tie (the fraction exactly one half: the bits of w below the point
      * 10...0 and the low word zero) goes back to the even one */
     if (__builtin_expect((uint32_t)w == 0, 0) && (w & half) && (uint64_t)prod == 0)
-        m &= ~1u;
-    uint32_t d0 = m / 100000000u, r8 = m - 100000000u * d0;
-    /* r8 / 10000 for r8 < 10^8: 109951163 = ceil(2^40 / 10^4), exact below
-     * 2^40 / (109951163 10^4 - 2^40) = 4.9e8 */
-    size_t hi = (size_t)(((uint64_t)r8 * 109951163u) >> 40), lo = r8 - 10000 * hi;
+        m &= ~(uint64_t)1;
+    /* m / 10^8 for m < 10^9 and r8 / 10^4 for r8 < 10^8 by a multiply with
+     * an immediate and a shift: 1441151881 = ceil(2^57 / 10^8) is exact below
+     * 2^57 / (1441151881 10^8 - 2^57) = 5.9e9, 109951163 = ceil(2^40 / 10^4)
+     * below 2^40 / (109951163 10^4 - 2^40) = 4.9e8 (checked for every m
+     * while developing; tests/test_output.c checks every m = q d - 1, where
+     * the error of such a quotient is largest) */
+    uint64_t d0 = (m * 1441151881u) >> 57, r8 = m - 100000000u * d0;
+    uint64_t hi = (r8 * 109951163u) >> 40, lo = r8 - 10000 * hi;
     uint32_t da, db; /* digits 2-5 and 6-9, the first in the lowest byte */
     memcpy(&da, DIGITS4 + 4 * hi, 4);
     memcpy(&db, DIGITS4 + 4 * lo, 4);

@@ -243,6 +243,33 @@ static void test_format_row(void **state)
     }
 }
 
+/* The digits come from m, the nine-digit rounded value, by quotients
+ * m / 10^8 and (m mod 10^8) / 10^4 taken as a multiply and a shift; such a
+ * quotient with a multiplier rounded up is furthest from the true one at
+ * m = q d - 1 (largest remainder and largest m for its q), one rounded
+ * down at m = q d, so checking every such m checks them all: q 10^8 - 1,
+ * q 10^8 for q = 1 .. 10 and 10^8 + q 10^4 - 1, 10^8 + q 10^4 for
+ * q = 1 .. 10^4, as integers (m is the value itself), and the same scaled
+ * by 2^-20 (m the first nine digits of another binade's value). */
+static void test_format_number_quotients(void **state)
+{
+    (void)state;
+    for (uint64_t q = 1; q <= 10; q++) {
+        for (int d = -1; d <= 0; d++) {
+            double v = (double)(q * 100000000 + d);
+            assert_true(same_as_printf(v));
+            assert_true(same_as_printf(v * 0x1p-20));
+        }
+    }
+    for (uint64_t q = 1; q <= 10000; q++) {
+        for (int d = -1; d <= 0; d++) {
+            double v = (double)(100000000 + q * 10000 + d);
+            assert_true(same_as_printf(v));
+            assert_true(same_as_printf(v * 0x1p-20));
+        }
+    }
+}
+
 static char *slurp(const char *path)
 {
     FILE *fp = fopen(path, "r");
@@ -450,6 +477,7 @@ int main(void)
         cmocka_unit_test(test_format_number),
         cmocka_unit_test(test_format_number_random),
         cmocka_unit_test(test_format_number_every_exponent),
+        cmocka_unit_test(test_format_number_quotients),
         cmocka_unit_test(test_format_row),
         cmocka_unit_test(test_series_csv_text),
         cmocka_unit_test(test_study_files),
