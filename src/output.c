@@ -414,6 +414,27 @@ static char *put_num_cached(char *p, double v, char sep, num_cache *c)
     return p;
 }
 
+/* The text of the last integer of a column (the contact count, which
+ * stays for many rows), to copy while it repeats. */
+typedef struct int_cache {
+    int v;
+    int len; /* -1: empty */
+    char text[16];
+} int_cache;
+
+/* put_int through the cache; 16 chars of room. */
+static inline char *put_int_cached(char *p, int v, int_cache *c)
+{
+    if (c->len >= 0 && v == c->v) {
+        memcpy(p, c->text, sizeof c->text);
+        return p + c->len;
+    }
+    c->len = put_int(c->text, v);
+    c->v = v;
+    memcpy(p, c->text, sizeof c->text);
+    return p + c->len;
+}
+
 /* ------------------------------------------------------------ series */
 
 const char *bs_series_csv_header(void)
@@ -435,6 +456,7 @@ bs_status bs_write_series_csv(const char *path, const bs_series *s, bs_error *er
     char block[BLOCK_ROWS * ROW_MAX];
     char *p = block;
     num_cache speed = {0, -1, {0}};
+    int_cache contact = {0, -1, {0}};
     for (size_t i = 0; i < s->n; i++) {
         p = put_num(p, s->t + i, ',');
         p = put_num(p, s->x + i, ',');
@@ -448,7 +470,7 @@ bs_status bs_write_series_csv(const char *path, const bs_series *s, bs_error *er
         p = put_num(p, s->fz + i, ',');
         p = put_num(p, s->susp + i, ',');
         p = put_num(p, s->tdefl + i, ',');
-        p += put_int(p, s->contact[i]);
+        p = put_int_cached(p, s->contact[i], &contact);
         *p++ = '\n';
         if (p > block + (BLOCK_ROWS - 1) * ROW_MAX) {
             fwrite(block, 1, (size_t)(p - block), fp);

@@ -286,13 +286,15 @@ static char *slurp(const char *path)
 }
 
 /* The series CSV: every number as bs_format_number writes it, the contact
- * counts as %d would (including zero, large and negative values). */
+ * counts as %d would (including zero, large and negative values), also
+ * where the speed or the count repeats the row before's (their text is
+ * copied then) and where it changes back. */
 static void test_series_csv_text(void **state)
 {
     (void)state;
     bs_series s;
     bs_series_init(&s);
-    const size_t n = 5;
+    const size_t n = 9;
     double *cols[12];
     s.n = s.cap = n;
     s.t = malloc(n * sizeof(double));
@@ -311,12 +313,16 @@ static void test_series_csv_text(void **state)
     double *all[12] = {s.t, s.x, s.v, s.zb, s.zw, s.azb, s.axb, s.azw, s.fx, s.fz, s.susp,
                        s.tdefl};
     memcpy(cols, all, sizeof cols);
-    const int contact[] = {0, 7, 123456, -5, -2147483647 - 1};
+    const int contact[] = {0, 0, 7, 7, 123456, 123456, -5, -2147483647 - 1, 0};
     for (size_t i = 0; i < n; i++) {
         for (int c = 0; c < 12; c++)
-            cols[c][i] = (c + 1) * 1.2345678912345 * pow(10, (int)i * 3 - 6) * (c % 2 ? -1 : 1);
+            cols[c][i] = (c + 1) * 1.2345678912345 * pow(10, (int)i * 3 - 12) * (c % 2 ? -1 : 1);
         s.contact[i] = contact[i];
     }
+    s.v[1] = s.v[0]; /* the speed repeats, changes, repeats, and comes back */
+    s.v[3] = s.v[2];
+    s.v[4] = s.v[2];
+    s.v[6] = s.v[0];
     char path[] = "/tmp/bumpsim-test-series-XXXXXX";
     int fd = mkstemp(path);
     assert_true(fd >= 0);
