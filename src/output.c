@@ -32,7 +32,16 @@
  * e = floor((be - 1023) log10 2), checked with exact fractions;
  * c = be + k - 989; (5**k << c, 5**(k - 1) << (c - 1) if k and c else 0).
  * tests/test_output.c checks the text in every binade. */
-static const uint64_t BINADE_P5[91] = {
+/* All the formatter's tables in one object, so that one base register
+ * reaches them all in the row writers' loops. */
+static const struct fmt_tables {
+    uint64_t p5[91];
+    uint64_t p5_1[91];
+    signed char e[91];
+    char d2[201];
+    char d4[40001];
+} FT = {
+    .p5 = {
     0x6765c793fa10079du, 0xcecb8f27f4200f3au, 0x295be96e64066972u, 0x52b7d2dcc80cd2e4u,
     0xa56fa5b99019a5c8u, 0x2116545850052128u, 0x422ca8b0a00a4250u, 0x84595161401484a0u,
     0x1a784379d99db420u, 0x34f086f3b33b6840u, 0x69e10de76676d080u, 0xd3c21bcecceda100u,
@@ -55,8 +64,8 @@ static const uint64_t BINADE_P5[91] = {
     0x4e20000000000000u, 0x9c40000000000000u, 0x1f40000000000000u, 0x3e80000000000000u,
     0x7d00000000000000u, 0x1900000000000000u, 0x3200000000000000u, 0x6400000000000000u,
     0xc800000000000000u, 0x2800000000000000u, 0x5000000000000000u, 0xa000000000000000u,
-    0x2000000000000000u, 0x4000000000000000u, 0x8000000000000000u};
-static const uint64_t BINADE_P5_1[91] = {
+    0x2000000000000000u, 0x4000000000000000u, 0x8000000000000000u},
+    .p5_1 = {
     0x0000000000000000u, 0x14adf4b7320334b9u, 0x0422ca8b0a00a425u, 0x084595161401484au,
     0x108b2a2c28029094u, 0x034f086f3b33b684u, 0x069e10de76676d08u, 0x0d3c21bcecceda10u,
     0x02a5a058fc295ed0u, 0x054b40b1f852bda0u, 0x0a968163f0a57b40u, 0x152d02c7e14af680u,
@@ -79,18 +88,17 @@ static const uint64_t BINADE_P5_1[91] = {
     0x07d0000000000000u, 0x0fa0000000000000u, 0x0320000000000000u, 0x0640000000000000u,
     0x0c80000000000000u, 0x0280000000000000u, 0x0500000000000000u, 0x0a00000000000000u,
     0x1400000000000000u, 0x0400000000000000u, 0x0800000000000000u, 0x1000000000000000u,
-    0x0000000000000000u, 0x0000000000000000u, 0x0000000000000000u};
-static const signed char BINADE_E[91] = {
+    0x0000000000000000u, 0x0000000000000000u, 0x0000000000000000u},
+    .e = {
     -19, -19, -18, -18, -18, -17, -17, -17, -16, -16, -16, -16, -15, -15, -15, -14, -14, -14, -13, -13, -13, -13, -12, -12,
     -12, -11, -11, -11, -10, -10, -10, -10, -9, -9, -9, -8, -8, -8, -7, -7, -7, -7, -6, -6, -6, -5, -5, -5,
     -4, -4, -4, -4, -3, -3, -3, -2, -2, -2, -1, -1, -1, 0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 3,
     3, 3, 3, 4, 4, 4, 5, 5, 5, 6, 6, 6, 6, 7, 7, 7, 8, 8, 8
-};
-
+},
 /* "00" "01" ... "99": two digits a lookup (the exponent). */
-static const char DIGITS2[201] = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    .d2 = "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
                                  "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-                                 "8081828384858687888990919293949596979899";
+                                 "8081828384858687888990919293949596979899",
 
 /* "0000" "0001" ... "9999": four digits a lookup (40 kB), built by the
  * preprocessor from adjacent string literals. */
@@ -99,8 +107,8 @@ static const char DIGITS2[201] = "0001020304050607080910111213141516171819202122
                 D4_1(a "5") D4_1(a "6") D4_1(a "7") D4_1(a "8") D4_1(a "9")
 #define D4_3(a) D4_2(a "0") D4_2(a "1") D4_2(a "2") D4_2(a "3") D4_2(a "4") \
                 D4_2(a "5") D4_2(a "6") D4_2(a "7") D4_2(a "8") D4_2(a "9")
-static const char DIGITS4[40001] = D4_3("0") D4_3("1") D4_3("2") D4_3("3") D4_3("4")
-                                   D4_3("5") D4_3("6") D4_3("7") D4_3("8") D4_3("9");
+    .d4 = D4_3("0") D4_3("1") D4_3("2") D4_3("3") D4_3("4")
+                                   D4_3("5") D4_3("6") D4_3("7") D4_3("8") D4_3("9")};
 #undef D4_1
 #undef D4_2
 #undef D4_3
@@ -138,16 +146,16 @@ static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
     unsigned bi = (unsigned)(ab2 >> 53) - 962u; /* the binade, biased exponent less 962 */
     if (__builtin_expect(bi > 90, 0)) /* outside 2^-61 <= |v| < 2^30, or NaN, or infinite */
         return put9_printf(p, bits);
-    long e = BINADE_E[bi];
+    long e = FT.e[bi];
     uint64_t mant = (bits << 11) | (uint64_t)1 << 63; /* the mantissa, left-justified */
-    unsigned __int128 prod = (unsigned __int128)mant * BINADE_P5[bi];
+    unsigned __int128 prod = (unsigned __int128)mant * FT.p5[bi];
     uint64_t w = (uint64_t)(prod >> 64); /* |v| 10^k, the binary point at bit 33 */
     const uint64_t half = (uint64_t)1 << 32;
     uint64_t r = w + half; /* rounded half up: no overflow, w < 2 10^9 2^33 */
     uint64_t m = r >> 33;
     if (__builtin_expect(m >= 1000000000u, 0)) {
         /* |v| 10^k rounds to 10^9 or more: one digit fewer after the point */
-        uint64_t p5 = BINADE_P5_1[bi];
+        uint64_t p5 = FT.p5_1[bi];
         if (p5 == 0) /* 10^9 - 0.5 <= |v| < 2^30, or a binade without it (none holds such values) */
             return put9_printf(p, bits);
         e++;
@@ -168,19 +176,37 @@ static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
     uint64_t d0 = (m * 1441151881u) >> 57, r8 = m - 100000000u * d0;
     uint64_t hi = (r8 * 109951163u) >> 40, lo = r8 - 10000 * hi;
     uint32_t da, db; /* digits 2-5 and 6-9, the first in the lowest byte */
-    memcpy(&da, DIGITS4 + 4 * hi, 4);
-    memcpy(&db, DIGITS4 + 4 * lo, 4);
+    memcpy(&da, FT.d4 + 4 * hi, 4);
+    memcpy(&db, FT.d4 + 4 * lo, 4);
     uint64_t dw = da | (uint64_t)db << 32;
     /* significant digits: 9 less the trailing zeros (the high '0' bytes;
      * db's high byte is '0' when db < '1' 2^24, its other bytes digits) */
-    long nd = 9;
-    if (db < 0x31000000u) {
-        uint64_t z = dw ^ 0x3030303030303030u;
-        nd = z ? 2 + ((63 ^ __builtin_clzll(z)) >> 3) : 1;
-    }
     char c0 = (char)('0' + d0);
     *p = '-';
     p += bits >> 63;
+    long nd = 9;
+    if (__builtin_expect(db >= 0x31000000u, 1)) {
+        /* nine significant digits (the most common case, laid out here
+         * with the lengths known): 1 <= |v| < 10^8 always has a point */
+        if ((unsigned long)e < 8) {
+            p[0] = c0;
+            memcpy(p + 1, &dw, 8);
+            p[e + 1] = '.';
+            uint64_t frac = dw >> (8 * e);
+            memcpy(p + e + 2, &frac, 8);
+            return p + 10;
+        }
+        if ((unsigned)(e + 4) < 4) {
+            memcpy(p, "0.000000", 8);
+            p += 1 - e;
+            *p = c0;
+            memcpy(p + 1, &dw, 8);
+            return p + 9;
+        }
+    } else {
+        uint64_t z = dw ^ 0x3030303030303030u;
+        nd = z ? 2 + ((63 ^ __builtin_clzll(z)) >> 3) : 1;
+    }
     if ((unsigned long)e < 8) {
         /* 1 <= |v| < 10^8: e + 1 digits before the point, then, if nd >
          * e + 1, the point and the rest (written in any case, past the end
@@ -212,7 +238,7 @@ static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
     p += nd > 1 ? nd + 1 : 1;
     p[0] = 'e';
     p[1] = e < 0 ? '-' : '+';
-    memcpy(p + 2, DIGITS2 + 2 * (e < 0 ? -e : e), 2);
+    memcpy(p + 2, FT.d2 + 2 * (e < 0 ? -e : e), 2);
     return p + 4;
 }
 
@@ -249,7 +275,7 @@ static int put_int(char *p, int v)
         unsigned u = (unsigned)v;
         int len = 1 + (u >= 10) + (u >= 100) + (u >= 1000);
         uint32_t d;
-        memcpy(&d, DIGITS4 + 4 * u, 4);
+        memcpy(&d, FT.d4 + 4 * u, 4);
         d >>= 8 * (4 - len);
         memcpy(p, &d, 4);
         return len;
