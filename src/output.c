@@ -188,6 +188,13 @@ static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
     if (__builtin_expect(db >= 0x31000000u, 1)) {
         /* nine significant digits (the most common case, laid out here
          * with the lengths known): 1 <= |v| < 10^8 always has a point */
+        if ((unsigned)(e + 4) < 4) {
+            memcpy(p, "0.000000", 8);
+            p += 1 - e;
+            *p = c0;
+            memcpy(p + 1, &dw, 8);
+            return p + 9;
+        }
         if ((unsigned long)e < 8) {
             p[0] = c0;
             memcpy(p + 1, &dw, 8);
@@ -196,16 +203,12 @@ static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
             memcpy(p + e + 2, &frac, 8);
             return p + 10;
         }
-        if ((unsigned)(e + 4) < 4) {
-            memcpy(p, "0.000000", 8);
-            p += 1 - e;
-            *p = c0;
-            memcpy(p + 1, &dw, 8);
-            return p + 9;
-        }
     } else {
-        uint64_t z = dw ^ 0x3030303030303030u;
-        nd = z ? 2 + ((63 ^ __builtin_clzll(z)) >> 3) : 1;
+        /* the digits 2-9 less '0', their top byte (digit 9) zero here,
+         * shifted up a byte over a nonzero low byte (for digit 1): the
+         * highest nonzero byte is the last significant digit */
+        uint64_t z = ((dw ^ 0x3030303030303030u) << 8) | 1;
+        nd = 1 + ((63 ^ __builtin_clzll(z)) >> 3);
     }
     if ((unsigned long)e < 8) {
         /* 1 <= |v| < 10^8: e + 1 digits before the point, then, if nd >
