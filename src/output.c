@@ -136,7 +136,11 @@ static __attribute__((noinline, cold)) char *put9_printf(char *p, uint64_t bits)
  * 5^(k-1) 2^(c-1), which cannot round up to 10^9 again). Other
  * magnitudes, NaN and infinities go to snprintf. Inlined into the row
  * writers. */
-static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
+static char *put9_slow(char *p, uint64_t bits);
+
+/* put9 (below); hot: hand the rare cases (one digit more before the point,
+ * a possible tie) to put9_slow, so the row writers' loops hold less. */
+static inline __attribute__((always_inline)) char *put9_impl(char *p, uint64_t bits, int hot)
 {
     uint64_t ab2 = bits << 1; /* |v|'s bits, shifted up one */
     if (ab2 == 0) {
@@ -153,6 +157,8 @@ static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
     const uint64_t half = (uint64_t)1 << 32;
     uint64_t r = w + half; /* rounded half up: no overflow, w < 2 10^9 2^33 */
     uint64_t m = r >> 33;
+    if (hot && __builtin_expect((uint32_t)w == 0, 0))
+        return put9_slow(p, bits);
     if (__builtin_expect(m >= 1000000000u, 0)) {
         /* |v| 10^k rounds to 10^9 or more: one digit fewer after the point */
         uint64_t p5 = FT.p5_1[bi];
@@ -243,6 +249,16 @@ static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
     p[1] = e < 0 ? '-' : '+';
     memcpy(p + 2, FT.d2 + 2 * (e < 0 ? -e : e), 2);
     return p + 4;
+}
+
+static __attribute__((noinline)) char *put9_slow(char *p, uint64_t bits)
+{
+    return put9_impl(p, bits, 0);
+}
+
+static inline __attribute__((always_inline)) char *put9(char *p, uint64_t bits)
+{
+    return put9_impl(p, bits, 1);
 }
 
 /* put9 of *v, its bits read straight into an integer register. */
