@@ -85,6 +85,15 @@ static void dat_row(dat_buf *w, const double *v, size_t n, char end)
     w->n += bs_format_row(w->b + w->n, v, n, ' ', end);
 }
 
+/* rows lines of n numbers (row-major in v), each as dat_row(w, v + r n,
+ * n, '\n') writes it; 32 rows n + 1 <= sizeof w->b. */
+static void dat_rows(dat_buf *w, const double *v, size_t rows, size_t n)
+{
+    if (w->n + 32 * rows * n + 1 > sizeof w->b)
+        dat_flush(w);
+    w->n += bs_format_rows(w->b + w->n, v, rows, n, ' ', '\n');
+}
+
 /* An integer (a count or a flag) and a newline, as fprintf("%d\n"). */
 static void dat_int(dat_buf *w, int v)
 {
@@ -380,10 +389,23 @@ static bs_status write_series_dat(const bs_figure_set *set, const bs_study *st, 
         fprintf(fp, "# index %zu: speed %g km/h\n", i, st->runs[i].speed_kmh);
         dat_buf w;
         dat_begin(&w, fp);
-        for (size_t k = 0; k < s->n; k++) {
-            double row[7] = {s->x[k], s->t[k], s->azb[k], s->axb[k], s->fx[k] * 1e-3,
-                             s->fz[k] * 1e-3, s->azw[k]};
-            dat_row(&w, row, 7, '\n');
+        /* rows gathered 32 at a time: one call of the formatter a block */
+        enum { BLOCK = 32 };
+        double rows[BLOCK][7];
+        for (size_t k0 = 0; k0 < s->n; k0 += BLOCK) {
+            size_t nr = s->n - k0 < BLOCK ? s->n - k0 : BLOCK;
+            for (size_t j = 0; j < nr; j++) {
+                size_t k = k0 + j;
+                double *row = rows[j];
+                row[0] = s->x[k];
+                row[1] = s->t[k];
+                row[2] = s->azb[k];
+                row[3] = s->axb[k];
+                row[4] = s->fx[k] * 1e-3;
+                row[5] = s->fz[k] * 1e-3;
+                row[6] = s->azw[k];
+            }
+            dat_rows(&w, &rows[0][0], nr, 7);
         }
         dat_flush(&w);
     }

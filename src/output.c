@@ -286,6 +286,22 @@ size_t bs_format_row(char *buf, const double *v, size_t n, char sep, char end)
     return (size_t)(p - buf);
 }
 
+size_t bs_format_rows(char *buf, const double *v, size_t rows, size_t n, char sep, char end)
+{
+    char *p = buf;
+    if (n == 0)
+        return 0;
+    for (size_t r = 0; r < rows; r++, v += n) {
+        for (size_t i = 0; i + 1 < n; i++) {
+            p = put9p(p, v + i);
+            *p++ = sep;
+        }
+        p = put9p(p, v + n - 1);
+        *p++ = end;
+    }
+    return (size_t)(p - buf);
+}
+
 /* Writes the integer v at p (as %d; 4 chars of room at least, 11 for any
  * v); returns the length. */
 static int put_int(char *p, int v)

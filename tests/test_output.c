@@ -193,7 +193,7 @@ static void test_format_number_every_exponent(void **state)
  * by sep and ended by end, for rows of 1 to 16 values of every layout
  * (integers, 1 to 9 integer digits with and without fraction, 0.000ddd,
  * exponents, zeros, NaN, infinities), and nothing written past the 32 n
- * chars it may use. */
+ * chars it may use; bs_format_rows the same as one bs_format_row a row. */
 static void test_format_row(void **state)
 {
     (void)state;
@@ -240,7 +240,25 @@ static void test_format_row(void **state)
         assert_memory_equal(got, want, wl);
         for (size_t i = 32 * n; i < sizeof got; i++)
             assert_true(got[i] == 'x');
+        /* the same values as r rows of c (r c <= n, c from 1 to n):
+         * bs_format_rows is r bs_format_row calls */
+        size_t c = 1 + it % n, r = n / c;
+        memset(got, 'x', sizeof got);
+        len = bs_format_rows(got, v, r, c, sep, end);
+        wl = 0;
+        for (size_t j = 0; j < r; j++)
+            wl += bs_format_row(want + wl, v + j * c, c, sep, end);
+        assert_int_equal(len, wl);
+        assert_memory_equal(got, want, wl);
+        for (size_t i = 32 * r * c; i < sizeof got; i++)
+            assert_true(got[i] == 'x');
     }
+    /* no rows, no columns: nothing written */
+    memset(got, 'x', sizeof got);
+    assert_int_equal(bs_format_rows(got, v, 0, 3, ',', '\n'), 0);
+    assert_int_equal(bs_format_rows(got, v, 3, 0, ',', '\n'), 0);
+    assert_int_equal(bs_format_row(got, v, 0, ',', '\n'), 0);
+    assert_true(got[0] == 'x');
 }
 
 /* The digits come from m, the nine-digit rounded value, by quotients

@@ -28,6 +28,11 @@ int bs_format_number(char *buf, double v);
  * length. */
 size_t bs_format_row(char *buf, const double *v, size_t n, char sep, char end);
 
+/* rows lines of n numbers each, row-major in v (v[r n + i]), each line as
+ * bs_format_row writes it: the same bytes as rows calls, in one. buf holds
+ * at least 32 rows n chars; returns the length. */
+size_t bs_format_rows(char *buf, const double *v, size_t rows, size_t n, char sep, char end);
+
 /* Writes v as people write it: the shortest %.Ng (N = 1 .. 17) that reads
  * back as v, so 0.3 is "0.3", not "0.29999999999999999". For messages.
  * buf holds at least 32 chars; returns the length. */
