@@ -51,7 +51,8 @@ static uint64_t xorshift64(uint64_t *x)
  * neighbours), exact ties at the ninth digit (rounded to even by printf:
  * 2^-14 = 6.103515625e-05 down to ...562, 12345678.25, 617283943.5,
  * 1234567885; and near ties that are not: 1.0000000005), subnormals, the
- * extremes,
+ * extremes, the edge of the exact path at 2^-61 (below it snprintf), the
+ * carry from 8 to 9 integer digits and ties among 9 integer digits,
  * signed zeros, NaN and infinities. */
 static void test_format_number(void **state)
 {
@@ -65,7 +66,10 @@ static void test_format_number(void **state)
         0.0369188179, 5e-324, 2.2250738585072009e-308, 2.2250738585072014e-308, 1e300,
         -1e-300, 1.7976931348623157e308, 0.30000000000000004, 1, -1, 10, 2.5e-5, 3e8,
         0x1p-63, 0x1.fffffffffffffp-64, 0x1.0000000000001p-63, 0x1p30, 0x1.fffffffffffffp29,
-        1e-19, 1.08420217e-19, 1e-20, 1073741823.5, 536870912, 0x1.fffffffffffffp-1, 0.0,
+        1e-19, 1.08420217e-19, 1e-20, 1073741823.5, 536870912, 0x1.fffffffffffffp-1,
+        0x1p-61, 0x1.fffffffffffffp-62, 0x1.0000000000001p-61, 0x1.fffffffffffffp-61, 0x1p-60,
+        99999999.5, 99999999.4, 12345678, 100000000, 123456789.5, 123456788.5, 10000000.5,
+        0.0,
         -0.0, NAN, -NAN, INFINITY, -INFINITY};
     for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++) {
         assert_true(same_as_printf(vals[i]));
@@ -185,6 +189,105 @@ static void test_format_number_every_exponent(void **state)
     }
 }
 
+/* bs_format_row: the same text as bs_format_number on each value, joined
+ * by sep and ended by end, for rows of 1 to 16 values of every layout
+ * (integers, 1 to 9 integer digits with and without fraction, 0.000ddd,
+ * exponents, zeros, NaN, infinities), and nothing written past the 32 n
+ * chars it may use; bs_format_rows the same as one bs_format_row a row. */
+static void test_format_row(void **state)
+{
+    (void)state;
+    uint64_t x = 0x2545F4914F6CDD1Du;
+    double v[16];
+    char got[16 * 32 + 64], want[16 * 40];
+    for (long it = 0; it < 200000; it++) {
+        size_t n = 1 + xorshift64(&x) % 16;
+        for (size_t i = 0; i < n; i++) {
+            uint64_t b = xorshift64(&x);
+            switch (b % 6) {
+            case 0: /* an integer, 1 to 10 digits */
+                v[i] = (double)((b >> 8) % (uint64_t)pow(10, 1 + (int)((b >> 4) % 10)));
+                break;
+            case 1: /* a short decimal of every magnitude the layouts meet */
+                v[i] = (double)((b >> 8) % 100000) * pow(10, (int)((b >> 40) % 24) - 16);
+                break;
+            case 2: { /* random bits in the exact path's binades */
+                int be = 960 + (int)((b >> 52) % 93);
+                b = (b & 0x800FFFFFFFFFFFFFu) | ((uint64_t)be << 52);
+                memcpy(&v[i], &b, sizeof b);
+                break;
+            }
+            case 3: /* random bits anywhere */
+                memcpy(&v[i], &b, sizeof b);
+                break;
+            case 4:
+                v[i] = (b >> 8) % 3 == 0 ? 0.0 : (b >> 8) % 3 == 1 ? -0.0 : INFINITY;
+                break;
+            default: /* 1 <= |v| < 10^9 with a fraction */
+                v[i] = ldexp((double)(b >> 11), -(int)((b >> 3) % 53)) * ((b & 1) ? -1 : 1);
+                break;
+            }
+        }
+        char sep = it % 2 ? ',' : ' ', end = it % 3 ? '\n' : ' ';
+        memset(got, 'x', sizeof got);
+        size_t len = bs_format_row(got, v, n, sep, end);
+        size_t wl = 0;
+        for (size_t i = 0; i < n; i++) {
+            wl += (size_t)bs_format_number(want + wl, v[i]);
+            want[wl++] = i + 1 < n ? sep : end;
+        }
+        assert_int_equal(len, wl);
+        assert_memory_equal(got, want, wl);
+        for (size_t i = 32 * n; i < sizeof got; i++)
+            assert_true(got[i] == 'x');
+        /* the same values as r rows of c (r c <= n, c from 1 to n):
+         * bs_format_rows is r bs_format_row calls */
+        size_t c = 1 + it % n, r = n / c;
+        memset(got, 'x', sizeof got);
+        len = bs_format_rows(got, v, r, c, sep, end);
+        wl = 0;
+        for (size_t j = 0; j < r; j++)
+            wl += bs_format_row(want + wl, v + j * c, c, sep, end);
+        assert_int_equal(len, wl);
+        assert_memory_equal(got, want, wl);
+        for (size_t i = 32 * r * c; i < sizeof got; i++)
+            assert_true(got[i] == 'x');
+    }
+    /* no rows, no columns: nothing written */
+    memset(got, 'x', sizeof got);
+    assert_int_equal(bs_format_rows(got, v, 0, 3, ',', '\n'), 0);
+    assert_int_equal(bs_format_rows(got, v, 3, 0, ',', '\n'), 0);
+    assert_int_equal(bs_format_row(got, v, 0, ',', '\n'), 0);
+    assert_true(got[0] == 'x');
+}
+
+/* The digits come from m, the nine-digit rounded value, by quotients
+ * m / 10^8 and (m mod 10^8) / 10^4 taken as a multiply and a shift; such a
+ * quotient with a multiplier rounded up is furthest from the true one at
+ * m = q d - 1 (largest remainder and largest m for its q), one rounded
+ * down at m = q d, so checking every such m checks them all: q 10^8 - 1,
+ * q 10^8 for q = 1 .. 10 and 10^8 + q 10^4 - 1, 10^8 + q 10^4 for
+ * q = 1 .. 10^4, as integers (m is the value itself), and the same scaled
+ * by 2^-20 (m the first nine digits of another binade's value). */
+static void test_format_number_quotients(void **state)
+{
+    (void)state;
+    for (uint64_t q = 1; q <= 10; q++) {
+        for (int d = -1; d <= 0; d++) {
+            double v = (double)(q * 100000000 + d);
+            assert_true(same_as_printf(v));
+            assert_true(same_as_printf(v * 0x1p-20));
+        }
+    }
+    for (uint64_t q = 1; q <= 10000; q++) {
+        for (int d = -1; d <= 0; d++) {
+            double v = (double)(100000000 + q * 10000 + d);
+            assert_true(same_as_printf(v));
+            assert_true(same_as_printf(v * 0x1p-20));
+        }
+    }
+}
+
 static char *slurp(const char *path)
 {
     FILE *fp = fopen(path, "r");
@@ -201,13 +304,15 @@ static char *slurp(const char *path)
 }
 
 /* The series CSV: every number as bs_format_number writes it, the contact
- * counts as %d would (including zero, large and negative values). */
+ * counts as %d would (including zero, large and negative values), also
+ * where the speed or the count repeats the row before's (their text is
+ * copied then) and where it changes back. */
 static void test_series_csv_text(void **state)
 {
     (void)state;
     bs_series s;
     bs_series_init(&s);
-    const size_t n = 5;
+    const size_t n = 9;
     double *cols[12];
     s.n = s.cap = n;
     s.t = malloc(n * sizeof(double));
@@ -226,12 +331,16 @@ static void test_series_csv_text(void **state)
     double *all[12] = {s.t, s.x, s.v, s.zb, s.zw, s.azb, s.axb, s.azw, s.fx, s.fz, s.susp,
                        s.tdefl};
     memcpy(cols, all, sizeof cols);
-    const int contact[] = {0, 7, 123456, -5, -2147483647 - 1};
+    const int contact[] = {0, 0, 7, 7, 123456, 123456, -5, -2147483647 - 1, 0};
     for (size_t i = 0; i < n; i++) {
         for (int c = 0; c < 12; c++)
-            cols[c][i] = (c + 1) * 1.2345678912345 * pow(10, (int)i * 3 - 6) * (c % 2 ? -1 : 1);
+            cols[c][i] = (c + 1) * 1.2345678912345 * pow(10, (int)i * 3 - 12) * (c % 2 ? -1 : 1);
         s.contact[i] = contact[i];
     }
+    s.v[1] = s.v[0]; /* the speed repeats, changes, repeats, and comes back */
+    s.v[3] = s.v[2];
+    s.v[4] = s.v[2];
+    s.v[6] = s.v[0];
     char path[] = "/tmp/bumpsim-test-series-XXXXXX";
     int fd = mkstemp(path);
     assert_true(fd >= 0);
@@ -392,6 +501,8 @@ int main(void)
         cmocka_unit_test(test_format_number),
         cmocka_unit_test(test_format_number_random),
         cmocka_unit_test(test_format_number_every_exponent),
+        cmocka_unit_test(test_format_number_quotients),
+        cmocka_unit_test(test_format_row),
         cmocka_unit_test(test_series_csv_text),
         cmocka_unit_test(test_study_files),
         cmocka_unit_test(test_output_dir_lock),
