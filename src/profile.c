@@ -105,6 +105,12 @@ bs_profile *bs_profile_create_polyline(const double *x, const double *z, size_t 
         p->xz[2 * k] = x[k];
         p->xz[2 * k + 1] = z[k];
     }
+    p->seg_len2_max = 0;
+    for (size_t k = 0; k + 1 < n; k++) {
+        double dx = x[k + 1] - x[k], dz = z[k + 1] - z[k], l2 = dx * dx + dz * dz;
+        if (l2 > p->seg_len2_max)
+            p->seg_len2_max = l2;
+    }
     if (profile_build_blocks(p) != 0) {
         bs_profile_free(p);
         bs_error_set(err, BS_ENOMEM, "profile: out of memory for %zu vertices", n);

@@ -26,6 +26,11 @@ struct bs_profile {
     /* The vertices again as pairs x_k, z_k at xz[2 k], xz[2 k + 1] (owned,
      * 2 n values): the tyre's ray walk loads a vertex in one go. */
     double *xz;
+    /* m^2, the largest squared segment length (x_{k+1} - x_k)^2 + (z_{k+1} -
+     * z_k)^2 over the polyline (0 with one vertex): the tyre's ray walk skips
+     * its closest-point test inside a segment whose ends' squared distances
+     * to the hub differ by more. */
+    double seg_len2_max;
 };
 
 /* Index of the last vertex with x <= xq (0 if xq < x[0]); binary search. */

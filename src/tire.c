@@ -998,14 +998,60 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
     }
 }
 
+/* The run's ray walk off its fast path (below): the segment from p to q =
+ * p + w inside the disk passes ray j + 1 (q.r_{j+1} >= 0) but ray j + 1 does
+ * not continue the list; casts the rays it passes and returns q's bracket. */
+static __attribute__((noinline)) int fan_walk_up(bs_tire *t, fan *f, int j, double cpw, v2d w,
+                                                 v2d vq)
+{
+    const double *rt = t->rtab + 2 * t->joff;
+    v2d r1 = v2d_load(rt + 2 * j + 2), dvv;
+    do {
+        j++;
+        const v2d ce = w * r1;
+        ray_hit(t, f, j, cpw / (ce[1] + ce[0]));
+        r1 = v2d_load(rt + 2 * j + 2);
+        dvv = vq * r1;
+    } while (dvv[0] + dvv[1] >= 0);
+    return j;
+}
+
+/* The same going down: q is not past ray j (q.r_j <= 0, the ground turning
+ * back in angle); casts the rays it passes and returns q's bracket. */
+static __attribute__((noinline)) int fan_walk_down(bs_tire *t, fan *f, int j, v2d vp, v2d vq)
+{
+    const double *rt = t->rtab + 2 * t->joff;
+    const double qx = vq[0], qz = vq[1], px = vp[0], pz = vp[1];
+    const double wx = qx - px, wz = qz - pz;
+    double dv = qx * rt[2 * j] + qz * rt[2 * j + 1];
+    if (dv < 0) {
+        const double cpw = px * wz - pz * wx;
+        do {
+            ray_cross(t, f, j, cpw, wx, wz);
+            j--;
+        } while ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) < 0);
+    }
+    if (dv == 0) /* q exactly on ray j */
+        ray_hit(t, f, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
+    return j;
+}
+
 /* Segments k0 .. k1 - 1 of the polyline (X, Z; XZ the same as pairs), the
  * hub at (xh, zh). A run
  * of segments inside the disk, continuing one another, takes the short path:
  * the closest-point test and the ray walk, no clipping, no angle. */
 static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
-                         const double *XZ, size_t k0, size_t k1, double xh, double zh)
+                         const double *XZ, double len2_max, size_t k0, size_t k1, double xh,
+                         double zh)
 {
     const double rf = t->rf, rf2 = rf * rf;
+    /* A segment's closest point to the hub lies inside it only if -ww < p.w
+     * < 0 (w = q - p), so only if |qq - pp| = |2 p.w + ww| < ww, with ww at
+     * most the profile's largest squared segment length. The computed qq,
+     * pp, p.w and ww differ from the exact ones by a few units in the last
+     * place of (rf + |w|)^2; the margin 1e-12 (rf^2 + ww) covers that many
+     * times over, so the test skips only segments the exact one would. */
+    const double wskip = len2_max + 1e-12 * (rf2 + len2_max);
     const double *rt = t->rtab + 2 * t->joff; /* rt[2 j] = cos, rt[2 j + 1] = sin of ray j */
     int *cj = t->cj;
     double *cr = t->cr, *cd = t->cdelta;
@@ -1054,16 +1100,20 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
                 rmin2 = qq;
                 best = 2 * (k + 1);
             }
-            const v2d pwv = vp * w;
-            double pw = pwv[0] + pwv[1];
-            if (pw < 0) {
-                const v2d wwv = w * w;
-                double ww = wwv[0] + wwv[1];
-                if (pw > -ww) {
-                    double num = pp * ww - pw * pw;
-                    if (num < rmin2 * ww) {
-                        rmin2 = num / ww;
-                        best = 2 * k + 1;
+            /* inside the segment only if -ww < p.w < 0, so (qq - pp = 2 p.w
+             * + ww) only if |qq - pp| < ww <= wskip */
+            if (fabs(qq - pp) < wskip) {
+                const v2d pwv = vp * w;
+                double pw = pwv[0] + pwv[1];
+                if (pw < 0) {
+                    const v2d wwv = w * w;
+                    double ww = wwv[0] + wwv[1];
+                    if (pw > -ww) {
+                        double num = pp * ww - pw * pw;
+                        if (num < rmin2 * ww) {
+                            rmin2 = num / ww;
+                            best = 2 * k + 1;
+                        }
                     }
                 }
             }
@@ -1074,48 +1124,38 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
                 /* cpw = px wz - pz wx */
                 const v2d cp = vp * (v2d){w[1], w[0]};
                 const double cpw = cp[0] - cp[1];
-                do {
-                    j++;
-                    /* cross(e_j, w) = s wz + c wx, with r1 = (c, s) of ray j */
-                    const v2d ce = w * r1;
-                    double r = cpw / (ce[1] + ce[0]);
-                    if (r > 0 && r < rf) {
-                        if (j > lastj) { /* ray_hit's list, inline */
+                if (j >= lastj) {
+                    /* every ray passed continues the list (ray_hit, inline) */
+                    do {
+                        j++;
+                        /* cross(e_j, w) = s wz + c wx, with r1 = (c, s) of ray j */
+                        const v2d ce = w * r1;
+                        double r = cpw / (ce[1] + ce[0]);
+                        if (r > 0 && r < rf) {
                             cj[nc] = j;
                             cr[nc] = r;
                             cd[nc] = rf - r;
                             nc++;
                             lastj = j;
-                        } else {
-                            f->nc = nc;
-                            fan_keep(t, f, j, r);
-                            nc = f->nc;
-                            lastj = f->lastj;
                         }
-                    }
+                        r1 = v2d_load(rt + 2 * j + 2);
+                        dvv = vq * r1;
+                    } while (dvv[0] + dvv[1] >= 0);
+                } else {
+                    f->nc = nc;
+                    f->lastj = lastj;
+                    j = fan_walk_up(t, f, j, cpw, w, vq);
+                    nc = f->nc;
+                    lastj = f->lastj;
                     r1 = v2d_load(rt + 2 * j + 2);
-                    dvv = vq * r1;
-                } while ((dv = dvv[0] + dvv[1]) >= 0);
+                }
             } else {
                 const v2d r0 = v2d_load(rt + 2 * j);
                 const v2d d0 = vq * r0;
-                if ((dv = d0[0] + d0[1]) <= 0) {
-                    qx = vq[0];
-                    qz = vq[1];
-                    px = vp[0];
-                    pz = vp[1];
-                    const double wx = w[0], wz = w[1];
+                if (d0[0] + d0[1] <= 0) {
                     f->nc = nc;
                     f->lastj = lastj;
-                    if (dv < 0) {
-                        const double cpw = px * wz - pz * wx;
-                        do {
-                            ray_cross(t, f, j, cpw, wx, wz);
-                            j--;
-                        } while ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) < 0);
-                    }
-                    if (dv == 0) /* q exactly on ray j */
-                        ray_hit(t, f, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
+                    j = fan_walk_down(t, f, j, vp, vq);
                     nc = f->nc;
                     lastj = f->lastj;
                     r1 = v2d_load(rt + 2 * j + 2);
@@ -1564,7 +1604,7 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     size_t k1 = xr < X[n - 1] ? bs_profile_locate_near(p, xr, &t->hint[4]) + 1 : n - 1;
     if (k1 > n - 1)
         k1 = n - 1;
-    fan_polyline(t, &f, X, Z, p->xz, k0, k1, xh, zh);
+    fan_polyline(t, &f, X, Z, p->xz, p->seg_len2_max, k0, k1, xh, zh);
     if (xr > X[n - 1])
         fan_segment(t, &f, X[n - 1] - xh, Z[n - 1] - zh, xr + 1.0 - xh, Z[n - 1] - zh);
     t->hx = xh;
