@@ -950,7 +950,33 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
      * past u (ray_side(j + 1, u) < 0) and reached by v when
      * ray_side(j + 1, v) >= 0; going down, ray j is not past u and past v. */
     double dv = ray_side(t, j + 1, vx, vz);
-    if (dv >= 0) {
+    if (dv >= 0 && wz == 0 && pz < 0 && j >= f->lastj) {
+        /* Level ground below the hub (the flat beyond the profile's ends),
+         * every ray passed continuing the list: cross(e_j, w) = s wz + c wx
+         * is c wx (s wz = +-0 adds nothing to a nonzero c wx; if c wx is 0,
+         * r is infinite or NaN either way and refused), and the last ray
+         * passed is v's bracket: the side tests ray_side(j + 1, v) >= 0 of
+         * the walk change sign once, within a quarter turn of v, where
+         * ray_bracket finds the same change. */
+        const double *rt = t->rtab + 2 * t->joff, rf = t->rf;
+        int *cj = t->cj;
+        double *cr = t->cr, *cd = t->cdelta;
+        int nc = f->nc, lastj = f->lastj;
+        const int jend = ray_bracket(t, vx, vz);
+        while (j < jend) {
+            j++;
+            double r = cpw / (rt[2 * j] * wx);
+            if (r > 0 && r < rf) {
+                cj[nc] = j;
+                cr[nc] = r;
+                cd[nc] = rf - r;
+                nc++;
+                lastj = j;
+            }
+        }
+        f->nc = nc;
+        f->lastj = lastj;
+    } else if (dv >= 0) {
         /* ray_cross and ray_hit, the arrays in locals */
         const double *rt = t->rtab + 2 * t->joff, rf = t->rf;
         int *cj = t->cj;
