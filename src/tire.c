@@ -157,6 +157,10 @@ struct bs_tire {
     int *jnode;        /* node of signed ray j at jnode[j + joff], |j| <= joff (node_of) */
     double *qpow;      /* q^k, k = 0..2n+2 */
     double *omq;       /* 1 - q^k, k = 0..2n+2 */
+    /* The same values laid out for the free-candidate test in pairs
+     * (list_free_inside): om2[p] = 1 - q^(2p), and reversed, rqp[s] = q^(n-s)
+     * and rom2[s] = 1 - q^(2(n-s)), p, s = 0..n. */
+    double *om2, *rqp, *rom2;
     double *rho;       /* m, scratch: first-crossing distance per node (rf = none) */
 
     /* Candidates of the current solve, in increasing signed index j
@@ -243,6 +247,9 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->cs = malloc(n * sizeof *t->cs);
     t->qpow = malloc(nq * sizeof *t->qpow);
     t->omq = malloc(nq * sizeof *t->omq);
+    t->om2 = malloc(((size_t)n + 1) * sizeof *t->om2);
+    t->rqp = malloc(((size_t)n + 1) * sizeof *t->rqp);
+    t->rom2 = malloc(((size_t)n + 1) * sizeof *t->rom2);
     t->rho = malloc(n * sizeof *t->rho);
     t->joff = n / 2 + 4;
     t->rtab = malloc(2 * (2 * (size_t)t->joff + 1) * sizeof *t->rtab);
@@ -273,7 +280,7 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->fc0 = malloc((t->flat_jmax + 1) * sizeof *t->fc0);
     t->fp = malloc((t->flat_jmax + 1) * sizeof *t->fp);
     t->fq = malloc((t->flat_jmax + 1) * sizeof *t->fq);
-    if (!t->rtab || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->rho || !t->cj || !t->cdelta || !t->cr ||
+    if (!t->rtab || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->om2 || !t->rqp || !t->rom2 || !t->rho || !t->cj || !t->cdelta || !t->cr ||
         !t->cg || !t->cd || !t->cact || !t->alist || !t->cprev || !t->cnext || !t->wstack ||
         !t->arc_end || !t->arc_far || !t->prev || !t->prev_list || !t->d ||
         !t->delta || !t->g || !t->contact || !t->wlist) {
@@ -338,6 +345,11 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
             t->omq[k] = k == 0 ? 0.0 : 1.0;
         }
     }
+    for (int k = 0; k <= n; k++) {
+        t->om2[k] = t->omq[2 * k];
+        t->rqp[k] = t->qpow[n - k];
+        t->rom2[k] = t->omq[2 * (n - k)];
+    }
     t->arc_end[0] = t->arc_far[0] = 0.0; /* unused: an arc of no free node */
     for (int m = 1; m < n; m++) {
         t->arc_end[m] = arc_ratio(t, m, m);
@@ -354,6 +366,9 @@ void bs_tire_free(bs_tire *t)
     free(t->cs);
     free(t->qpow);
     free(t->omq);
+    free(t->om2);
+    free(t->rqp);
+    free(t->rom2);
     free(t->rho);
     free(t->rtab);
     free(t->jnode);
@@ -788,6 +803,7 @@ static inline double atan2_fast(double y, double x)
 /* Two doubles in one register (GCC and Clang vector extensions): x86-64's
  * SSE2 works on both at once with the scalar operations' IEEE rounding. */
 typedef double v2d __attribute__((vector_size(16)));
+typedef long long v2l __attribute__((vector_size(16))); /* a v2d comparison: -1 true, 0 false */
 
 static inline v2d v2d_load(const double *a)
 {
@@ -1328,20 +1344,37 @@ static int list_free_inside(const bs_tire *t, int k, int kn)
         return -1;
     const double a = cdelta[k], b = cdelta[kn];
     const double inv = 1.0 / om[2 * m + 2];
+    /* Two candidates at a time (v2d), p and p + 1: the tables om2, rqp and
+     * rom2 hold the same values as qp and om, so that qp[p], om[2 (m + 1 -
+     * p)], qp[m + 1 - p] and om[2 p] of consecutive p sit side by side
+     * (om[2 (m + 1 - p)] = rom2[s0 + p], qp[m + 1 - p] = rqp[s0 + p]); each
+     * lane is the scalar expression, operation for operation. */
+    const double *om2 = t->om2, *rqp = t->rqp + (n - m - 1), *rom2 = t->rom2 + (n - m - 1);
+    const v2d av = {a, a}, bv = {b, b}, iv = {inv, inv};
+#define FREE_DK(p) ((a * qp[p] * om[2 * (m + 1 - (p))] + b * qp[m + 1 - (p)] * om[2 * (p)]) * inv)
+#define FREE_DK2(p)                                                                               \
+    ((av * v2d_load(qp + (p)) * v2d_load(rom2 + (p)) + bv * v2d_load(rqp + (p)) * v2d_load(om2 + (p))) * iv)
     const int fend = kn > k ? kn : nc;
-    for (int f = k + 1; f < fend; f++) {
-        const int p = f - k;
-        double dk = (a * qp[p] * om[2 * (m + 1 - p)] + b * qp[m + 1 - p] * om[2 * p]) * inv;
-        if (dk < cdelta[f])
-            return f;
+    int f = k + 1;
+    for (; f + 1 < fend; f += 2) {
+        const v2l in = FREE_DK2(f - k) < v2d_load(cdelta + f);
+        if (in[0] | in[1])
+            return in[0] ? f : f + 1;
     }
-    if (kn <= k)
-        for (int f = kn - 1; f >= 0; f--) {
-            const int p = f - k + n;
-            double dk = (a * qp[p] * om[2 * (m + 1 - p)] + b * qp[m + 1 - p] * om[2 * p]) * inv;
-            if (dk < cdelta[f])
-                return f;
+    if (f < fend && FREE_DK(f - k) < cdelta[f])
+        return f;
+    if (kn <= k) {
+        /* nearest to kn first: the pairs (f - 1, f) going down */
+        for (f = kn - 1; f >= 1; f -= 2) {
+            const v2l in = FREE_DK2(f - 1 - k + n) < v2d_load(cdelta + f - 1);
+            if (in[0] | in[1])
+                return in[1] ? f : f - 1;
         }
+        if (f == 0 && FREE_DK(n - k) < cdelta[0])
+            return 0;
+    }
+#undef FREE_DK
+#undef FREE_DK2
     return -1;
 }
 
