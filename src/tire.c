@@ -1082,9 +1082,9 @@ static __attribute__((noinline)) int fan_walk_down(bs_tire *t, fan *f, int j, v2
  * hub at (xh, zh). A run
  * of segments inside the disk, continuing one another, takes the short path:
  * the closest-point test and the ray walk, no clipping, no angle. */
-static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
-                         const double *XZ, double len2_max, size_t k0, size_t k1, double xh,
-                         double zh)
+static inline __attribute__((always_inline)) void
+fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double *XZ,
+             double len2_max, size_t k0, size_t k1, double xh, double zh, int track)
 {
     const double rf = t->rf, rf2 = rf * rf;
     /* A segment's closest point to the hub lies inside it only if -ww < p.w
@@ -1118,7 +1118,8 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
         double rmin2 = f->rmin2;
         /* the closest point found in this run: 2 v for vertex v, 2 k + 1
          * inside segment k (its coordinates worked out after the run, by
-         * the same expressions) */
+         * the same expressions); kept only if track (f->cx, f->cz are
+         * otherwise left stale by the run: only rmin2 is kept) */
         size_t best = SIZE_MAX;
         int j = f->lj, nc = f->nc, lastj = f->lastj;
         double pp = qx * qx + qz * qz;
@@ -1140,7 +1141,8 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
             /* closest point: q, or inside the segment (p was seen already) */
             if (qq < rmin2) {
                 rmin2 = qq;
-                best = 2 * (k + 1);
+                if (track)
+                    best = 2 * (k + 1);
             }
             /* inside the segment only if -ww < p.w < 0, so (qq - pp = 2 p.w
              * + ww) only if |qq - pp| < ww <= wskip */
@@ -1154,7 +1156,8 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
                         double num = pp * ww - pw * pw;
                         if (num < rmin2 * ww) {
                             rmin2 = num / ww;
-                            best = 2 * k + 1;
+                            if (track)
+                                best = 2 * k + 1;
                         }
                     }
                 }
@@ -1209,7 +1212,7 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
         qx = vq[0];
         qz = vq[1];
         f->rmin2 = rmin2;
-        if (best != SIZE_MAX) {
+        if (track && best != SIZE_MAX) {
             const size_t v = best / 2;
             if (best % 2 == 0) {
                 f->cx = X[v] - xh;
@@ -1236,6 +1239,23 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
             k++;
         }
     }
+}
+
+/* The whole walk of a solve: the level ground before the profile if the
+ * window [xl, xr] starts before it, segments k0 .. k1 - 1, the level ground
+ * after it; the closest point of the runs kept only if track. */
+static inline __attribute__((always_inline)) void fan_walk(bs_tire *t, const bs_profile *p,
+                                                           fan *f, double xh, double zh,
+                                                           double xl, double xr, size_t k0,
+                                                           size_t k1, int track)
+{
+    const double *X = p->x, *Z = p->z;
+    const size_t n = p->n;
+    if (xl < X[0])
+        fan_segment(t, f, xl - 1.0 - xh, Z[0] - zh, X[0] - xh, Z[0] - zh);
+    fan_polyline(t, f, X, Z, p->xz, p->seg_len2_max, k0, k1, xh, zh, track);
+    if (xr > X[n - 1])
+        fan_segment(t, f, X[n - 1] - xh, Z[n - 1] - zh, xr + 1.0 - xh, Z[n - 1] - zh);
 }
 
 /* The candidates of the walk, in increasing signed index j: from the list
@@ -1640,7 +1660,7 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     }
     if (t->flat_pending)
         flat_materialize(t); /* its contact set warm-starts this solve */
-    const double *X = p->x, *Z = p->z;
+    const double *X = p->x;
     const size_t n = p->n;
     fan f = {INFINITY, 0, 0, NAN, NAN, 0, 1, 0, INT_MIN, INT_MAX, INT_MIN};
     double xl = xh - rf, xr = xh + rf;
@@ -1652,20 +1672,23 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         xl = xh - hw;
         xr = xh + hw;
     }
-    size_t k0;
-    if (xl < X[0]) {
-        fan_segment(t, &f, xl - 1.0 - xh, Z[0] - zh, X[0] - xh, Z[0] - zh);
-        k0 = 0;
-    } else {
-        k0 = bs_profile_locate_near(p, xl, &t->hint[3]);
-    }
+    const size_t k0 = xl < X[0] ? 0 : bs_profile_locate_near(p, xl, &t->hint[3]);
     /* segments k0..k1-1 between vertices whose x reaches into [xl, xr] */
     size_t k1 = xr < X[n - 1] ? bs_profile_locate_near(p, xr, &t->hint[4]) + 1 : n - 1;
     if (k1 > n - 1)
         k1 = n - 1;
-    fan_polyline(t, &f, X, Z, p->xz, p->seg_len2_max, k0, k1, xh, zh);
-    if (xr > X[n - 1])
-        fan_segment(t, &f, X[n - 1] - xh, Z[n - 1] - zh, xr + 1.0 - xh, Z[n - 1] - zh);
+    fan_walk(t, p, &f, xh, zh, xl, xr, k0, k1, 0);
+    double rmin = sqrt(f.rmin2);
+    if (rmin > 0 && isfinite(rmin) && rmin < t->def.rim_radius) {
+        /* rim contact: its direction needs the closest point, which the
+         * walk above kept only outside runs. The same walk again, keeping
+         * it: every crossing, distance and decision comes out the same
+         * (the listed ones overwritten by themselves, rho's minima taken
+         * again over the same values). */
+        fan f1 = {INFINITY, 0, 0, NAN, NAN, 0, 1, 0, INT_MIN, INT_MAX, INT_MIN};
+        fan_walk(t, p, &f1, xh, zh, xl, xr, k0, k1, 1);
+        f = f1;
+    }
     t->hx = xh;
     t->hz = zh;
     int w = warm_solve(t, &f, res);
@@ -1673,7 +1696,6 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         gather(t, &f);
     if (w != 1)
         solve_lcp(t, res, 1);
-    double rmin = sqrt(f.rmin2);
     if (rmin > 0 && isfinite(rmin))
         rim_force(t, rmin, f.cx / rmin, f.cz / rmin, res);
     else

@@ -556,6 +556,67 @@ static void test_rim_contact(void **state)
     bs_tire_free(t);
 }
 
+/* The rim force points from the closest ground point to the hub, with the
+ * penetration rim_radius - (its distance): checked against the closest
+ * point found by brute force over every segment of a finely divided arc
+ * (the closest point inside a segment, as the belt's walk meets it in a run
+ * of segments inside the disk) and of a zigzag (at a vertex), along a warm
+ * traverse. */
+static void test_rim_direction(void **state)
+{
+    (void)state;
+    bs_tire *t = make_tire(360, -1, -1);
+    const bs_tire_def *d = bs_tire_get_def(t);
+    enum { NV = 301 };
+    double x[NV], z[NV], zz[NV];
+    for (int k = 0; k < NV; k++) {
+        double s = -1.0 + 2.0 * k / (NV - 1); /* a 0.9 m arc 0.075 m high, 3 mm segments */
+        x[k] = 0.45 * (1.0 + s);
+        z[k] = 0.075 * (1.0 - s * s);
+        zz[k] = z[k] + (k % 2 ? 0.004 : 0.0);
+    }
+    for (int shape = 0; shape < 2; shape++) {
+        bs_profile *p = poly(x, shape ? zz : z, NV);
+        const double *Z = shape ? zz : z;
+        int rim = 0;
+        for (int i = 0; i <= 200; i++) {
+            /* off the arc's middle: two vertices of the zigzag at one
+             * distance would leave the direction open */
+            double xh = 0.15013 + 0.6 * i / 200.0, zh = 0.24;
+            bs_tire_result r;
+            assert_int_equal(bs_tire_solve(t, p, xh, zh, &r, NULL), BS_OK);
+            /* brute force: the closest point of every segment */
+            double best = INFINITY, bx = 0, bz = 0;
+            for (int k = 0; k + 1 < NV; k++) {
+                double px = x[k] - xh, pz = Z[k] - zh;
+                double wx = x[k + 1] - x[k], wz = Z[k + 1] - Z[k];
+                double s = -(px * wx + pz * wz) / (wx * wx + wz * wz);
+                s = s < 0 ? 0 : (s > 1 ? 1 : s);
+                double cx = px + s * wx, cz = pz + s * wz, c = hypot(cx, cz);
+                if (c < best) {
+                    best = c;
+                    bx = cx / c;
+                    bz = cz / c;
+                }
+            }
+            if (best >= d->rim_radius) {
+                assert_int_equal(r.rim_contact, 0);
+                continue;
+            }
+            rim++;
+            assert_int_equal(r.rim_contact, 1);
+            double pen = d->rim_radius - best;
+            assert_true(fabs(r.rim_penetration - pen) < 1e-12);
+            double f = d->bottom_stiffness * pen;
+            assert_true(fabs(r.fx_rim + f * bx) < 1e-6 * (1 + f));
+            assert_true(fabs(r.fz_rim + f * bz) < 1e-6 * (1 + f));
+        }
+        assert_true(rim > 100); /* most of the traverse touches the rim */
+        bs_profile_free(p);
+    }
+    bs_tire_free(t);
+}
+
 static void test_errors(void **state)
 {
     (void)state;
@@ -619,6 +680,7 @@ int main(void)
         cmocka_unit_test(test_fit_errors),
         cmocka_unit_test(test_solve_load),
         cmocka_unit_test(test_rim_contact),
+        cmocka_unit_test(test_rim_direction),
         cmocka_unit_test(test_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
