@@ -1127,22 +1127,27 @@ fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double 
          * products is rounded as the scalar products are, and each sum of
          * two is the same sum, so every value is the scalar one bit for bit. */
         const v2d hub = {xh, zh};
-        v2d vq = {qx, qz}, vp;
+        v2d vq = {qx, qz}, vp = vq;
         /* ray j + 1 (c, s), reloaded when j moves */
         v2d r1 = v2d_load(rt + 2 * j + 2);
-        for (; k < k1; k++) {
+        /* segment k from vertex k to vertex k + 1 at vk = XZ + 2 (k + 1) */
+        const double *vk = XZ + 2 * (k + 1), *const vend = XZ + 2 * (k1 + 1);
+        for (; vk != vend; vk += 2) {
             vp = vq;
-            vq = v2d_load(XZ + 2 * (k + 1)) - hub;
+            vq = v2d_load(vk) - hub;
             const v2d q2v = vq * vq;
             double qq = q2v[0] + q2v[1];
             if (!(qq <= rf2))
                 break;
             const v2d w = vq - vp;
             /* closest point: q, or inside the segment (p was seen already) */
-            if (qq < rmin2) {
-                rmin2 = qq;
-                if (track)
-                    best = 2 * (k + 1);
+            if (track) {
+                if (qq < rmin2) {
+                    rmin2 = qq;
+                    best = (size_t)(vk - XZ);
+                }
+            } else {
+                rmin2 = rmin2 < qq ? rmin2 : qq; /* the same: qq is not NaN */
             }
             /* inside the segment only if -ww < p.w < 0, so (qq - pp = 2 p.w
              * + ww) only if |qq - pp| < ww <= wskip */
@@ -1157,7 +1162,7 @@ fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double 
                         if (num < rmin2 * ww) {
                             rmin2 = num / ww;
                             if (track)
-                                best = 2 * k + 1;
+                                best = (size_t)(vk - XZ) - 1;
                         }
                     }
                 }
@@ -1207,6 +1212,7 @@ fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double 
                 }
             }
         }
+        k = (size_t)(vk - XZ) / 2 - 1;
         px = vp[0];
         pz = vp[1];
         qx = vq[0];
