@@ -206,6 +206,9 @@ struct bs_tire {
      * the profile they were on. */
     const bs_profile *hint_p;
     size_t hint[5];
+    /* The ray brackets of fan_segment's last calls (ray_bracket_near): the
+     * disk entry u, and v on level ground left and right of the hub. */
+    int bhint[3];
 
     /* Last solve, for the per-node views. */
     double hx, hz;
@@ -848,6 +851,19 @@ static int ray_bracket(const bs_tire *t, double x, double z)
     return j;
 }
 
+/* ray_bracket from a guess *hint (receiving the answer): below the hub (z <
+ * 0) the bracket is within the signed rays |j| <= n/4 + 1, where
+ * ray_side(j, p) changes from >= 0 to < 0 at one j only (the other change,
+ * half a turn away, goes the other way), so a guess that passes the two
+ * side tests is ray_bracket's answer. */
+static int ray_bracket_near(const bs_tire *t, double x, double z, int *hint)
+{
+    const int j = *hint, jq = t->n / 4 + 1;
+    if (z < 0 && j >= -jq && j <= jq && ray_side(t, j, x, z) >= 0 && ray_side(t, j + 1, x, z) < 0)
+        return j;
+    return *hint = ray_bracket(t, x, z);
+}
+
 /* The smallest distance per node in rho (the crossings out of order). */
 static inline void rho_keep(bs_tire *t, fan *f, int j, double r)
 {
@@ -953,7 +969,7 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
         double s0 = (-pw - sqrt(disc > 0 ? disc : 0.0)) / ww;
         ux = px + s0 * wx;
         uz = pz + s0 * wz;
-        j = ray_bracket(t, ux, uz);
+        j = ray_bracket_near(t, ux, uz, &t->bhint[0]);
     }
     if (qq > rf2) {
         double disc = pw * pw - ww * (pp - rf2);
@@ -978,7 +994,7 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
         int *cj = t->cj;
         double *cr = t->cr, *cd = t->cdelta;
         int nc = f->nc, lastj = f->lastj;
-        const int jend = ray_bracket(t, vx, vz);
+        const int jend = ray_bracket_near(t, vx, vz, &t->bhint[vx > 0 ? 2 : 1]);
         while (j < jend) {
             j++;
             double r = cpw / (rt[2 * j] * wx);
