@@ -16,7 +16,12 @@
  *    crossings are listed as they come; otherwise the smallest distance
  *    per node is kept and the candidates gathered from it. The walk's
  *    hot loops hold (x, z) pairs in one register (v2d), each lane rounded
- *    as the scalar code.
+ *    as the scalar code. Inside a run the test for a closest point inside a
+ *    segment is made only where the ends' squared distances differ by less
+ *    than the longest segment's square, and only the closest distance is
+ *    kept (the point itself, for the rim force's direction, by a second
+ *    walk under rim contact). On level ground below the hub (beyond the
+ *    profile's ends) the rays up to the end's bracket are cast directly.
  * 2. The complementarity problem. K = K1 I + k_b L is tridiagonal and
  *    cyclic, so for a given contact set A the free nodes form arcs between
  *    contact nodes, and on an arc of m free nodes with end values a and b
