@@ -16,7 +16,12 @@
  *    crossings are listed as they come; otherwise the smallest distance
  *    per node is kept and the candidates gathered from it. The walk's
  *    hot loops hold (x, z) pairs in one register (v2d), each lane rounded
- *    as the scalar code.
+ *    as the scalar code. Inside a run the test for a closest point inside a
+ *    segment is made only where the ends' squared distances differ by less
+ *    than the longest segment's square, and only the closest distance is
+ *    kept (the point itself, for the rim force's direction, by a second
+ *    walk under rim contact). On level ground below the hub (beyond the
+ *    profile's ends) the rays up to the end's bracket are cast directly.
  * 2. The complementarity problem. K = K1 I + k_b L is tridiagonal and
  *    cyclic, so for a given contact set A the free nodes form arcs between
  *    contact nodes, and on an arc of m free nodes with end values a and b
@@ -157,6 +162,10 @@ struct bs_tire {
     int *jnode;        /* node of signed ray j at jnode[j + joff], |j| <= joff (node_of) */
     double *qpow;      /* q^k, k = 0..2n+2 */
     double *omq;       /* 1 - q^k, k = 0..2n+2 */
+    /* The same values laid out for the free-candidate test in pairs
+     * (list_free_inside): om2[p] = 1 - q^(2p), and reversed, rqp[s] = q^(n-s)
+     * and rom2[s] = 1 - q^(2(n-s)), p, s = 0..n. */
+    double *om2, *rqp, *rom2;
     double *rho;       /* m, scratch: first-crossing distance per node (rf = none) */
 
     /* Candidates of the current solve, in increasing signed index j
@@ -202,6 +211,9 @@ struct bs_tire {
      * the profile they were on. */
     const bs_profile *hint_p;
     size_t hint[5];
+    /* The ray brackets of fan_segment's last calls (ray_bracket_near): the
+     * disk entry u, and v on level ground left and right of the hub. */
+    int bhint[3];
 
     /* Last solve, for the per-node views. */
     double hx, hz;
@@ -243,6 +255,9 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->cs = malloc(n * sizeof *t->cs);
     t->qpow = malloc(nq * sizeof *t->qpow);
     t->omq = malloc(nq * sizeof *t->omq);
+    t->om2 = malloc(((size_t)n + 1) * sizeof *t->om2);
+    t->rqp = malloc(((size_t)n + 1) * sizeof *t->rqp);
+    t->rom2 = malloc(((size_t)n + 1) * sizeof *t->rom2);
     t->rho = malloc(n * sizeof *t->rho);
     t->joff = n / 2 + 4;
     t->rtab = malloc(2 * (2 * (size_t)t->joff + 1) * sizeof *t->rtab);
@@ -273,7 +288,7 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->fc0 = malloc((t->flat_jmax + 1) * sizeof *t->fc0);
     t->fp = malloc((t->flat_jmax + 1) * sizeof *t->fp);
     t->fq = malloc((t->flat_jmax + 1) * sizeof *t->fq);
-    if (!t->rtab || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->rho || !t->cj || !t->cdelta || !t->cr ||
+    if (!t->rtab || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->om2 || !t->rqp || !t->rom2 || !t->rho || !t->cj || !t->cdelta || !t->cr ||
         !t->cg || !t->cd || !t->cact || !t->alist || !t->cprev || !t->cnext || !t->wstack ||
         !t->arc_end || !t->arc_far || !t->prev || !t->prev_list || !t->d ||
         !t->delta || !t->g || !t->contact || !t->wlist) {
@@ -338,6 +353,11 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
             t->omq[k] = k == 0 ? 0.0 : 1.0;
         }
     }
+    for (int k = 0; k <= n; k++) {
+        t->om2[k] = t->omq[2 * k];
+        t->rqp[k] = t->qpow[n - k];
+        t->rom2[k] = t->omq[2 * (n - k)];
+    }
     t->arc_end[0] = t->arc_far[0] = 0.0; /* unused: an arc of no free node */
     for (int m = 1; m < n; m++) {
         t->arc_end[m] = arc_ratio(t, m, m);
@@ -354,6 +374,9 @@ void bs_tire_free(bs_tire *t)
     free(t->cs);
     free(t->qpow);
     free(t->omq);
+    free(t->om2);
+    free(t->rqp);
+    free(t->rom2);
     free(t->rho);
     free(t->rtab);
     free(t->jnode);
@@ -788,6 +811,7 @@ static inline double atan2_fast(double y, double x)
 /* Two doubles in one register (GCC and Clang vector extensions): x86-64's
  * SSE2 works on both at once with the scalar operations' IEEE rounding. */
 typedef double v2d __attribute__((vector_size(16)));
+typedef long long v2l __attribute__((vector_size(16))); /* a v2d comparison: -1 true, 0 false */
 
 static inline v2d v2d_load(const double *a)
 {
@@ -830,6 +854,19 @@ static int ray_bracket(const bs_tire *t, double x, double z)
     while (ray_side(t, j, x, z) < 0)
         j--;
     return j;
+}
+
+/* ray_bracket from a guess *hint (receiving the answer): below the hub (z <
+ * 0) the bracket is within the signed rays |j| <= n/4 + 1, where
+ * ray_side(j, p) changes from >= 0 to < 0 at one j only (the other change,
+ * half a turn away, goes the other way), so a guess that passes the two
+ * side tests is ray_bracket's answer. */
+static int ray_bracket_near(const bs_tire *t, double x, double z, int *hint)
+{
+    const int j = *hint, jq = t->n / 4 + 1;
+    if (z < 0 && j >= -jq && j <= jq && ray_side(t, j, x, z) >= 0 && ray_side(t, j + 1, x, z) < 0)
+        return j;
+    return *hint = ray_bracket(t, x, z);
 }
 
 /* The smallest distance per node in rho (the crossings out of order). */
@@ -937,7 +974,7 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
         double s0 = (-pw - sqrt(disc > 0 ? disc : 0.0)) / ww;
         ux = px + s0 * wx;
         uz = pz + s0 * wz;
-        j = ray_bracket(t, ux, uz);
+        j = ray_bracket_near(t, ux, uz, &t->bhint[0]);
     }
     if (qq > rf2) {
         double disc = pw * pw - ww * (pp - rf2);
@@ -950,7 +987,33 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
      * past u (ray_side(j + 1, u) < 0) and reached by v when
      * ray_side(j + 1, v) >= 0; going down, ray j is not past u and past v. */
     double dv = ray_side(t, j + 1, vx, vz);
-    if (dv >= 0) {
+    if (dv >= 0 && wz == 0 && pz < 0 && j >= f->lastj) {
+        /* Level ground below the hub (the flat beyond the profile's ends),
+         * every ray passed continuing the list: cross(e_j, w) = s wz + c wx
+         * is c wx (s wz = +-0 adds nothing to a nonzero c wx; if c wx is 0,
+         * r is infinite or NaN either way and refused), and the last ray
+         * passed is v's bracket: the side tests ray_side(j + 1, v) >= 0 of
+         * the walk change sign once, within a quarter turn of v, where
+         * ray_bracket finds the same change. */
+        const double *rt = t->rtab + 2 * t->joff, rf = t->rf;
+        int *cj = t->cj;
+        double *cr = t->cr, *cd = t->cdelta;
+        int nc = f->nc, lastj = f->lastj;
+        const int jend = ray_bracket_near(t, vx, vz, &t->bhint[vx > 0 ? 2 : 1]);
+        while (j < jend) {
+            j++;
+            double r = cpw / (rt[2 * j] * wx);
+            if (r > 0 && r < rf) {
+                cj[nc] = j;
+                cr[nc] = r;
+                cd[nc] = rf - r;
+                nc++;
+                lastj = j;
+            }
+        }
+        f->nc = nc;
+        f->lastj = lastj;
+    } else if (dv >= 0) {
         /* ray_cross and ray_hit, the arrays in locals */
         const double *rt = t->rtab + 2 * t->joff, rf = t->rf;
         int *cj = t->cj;
@@ -998,14 +1061,60 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
     }
 }
 
+/* The run's ray walk off its fast path (below): the segment from p to q =
+ * p + w inside the disk passes ray j + 1 (q.r_{j+1} >= 0) but ray j + 1 does
+ * not continue the list; casts the rays it passes and returns q's bracket. */
+static __attribute__((noinline)) int fan_walk_up(bs_tire *t, fan *f, int j, double cpw, v2d w,
+                                                 v2d vq)
+{
+    const double *rt = t->rtab + 2 * t->joff;
+    v2d r1 = v2d_load(rt + 2 * j + 2), dvv;
+    do {
+        j++;
+        const v2d ce = w * r1;
+        ray_hit(t, f, j, cpw / (ce[1] + ce[0]));
+        r1 = v2d_load(rt + 2 * j + 2);
+        dvv = vq * r1;
+    } while (dvv[0] + dvv[1] >= 0);
+    return j;
+}
+
+/* The same going down: q is not past ray j (q.r_j <= 0, the ground turning
+ * back in angle); casts the rays it passes and returns q's bracket. */
+static __attribute__((noinline)) int fan_walk_down(bs_tire *t, fan *f, int j, v2d vp, v2d vq)
+{
+    const double *rt = t->rtab + 2 * t->joff;
+    const double qx = vq[0], qz = vq[1], px = vp[0], pz = vp[1];
+    const double wx = qx - px, wz = qz - pz;
+    double dv = qx * rt[2 * j] + qz * rt[2 * j + 1];
+    if (dv < 0) {
+        const double cpw = px * wz - pz * wx;
+        do {
+            ray_cross(t, f, j, cpw, wx, wz);
+            j--;
+        } while ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) < 0);
+    }
+    if (dv == 0) /* q exactly on ray j */
+        ray_hit(t, f, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
+    return j;
+}
+
 /* Segments k0 .. k1 - 1 of the polyline (X, Z; XZ the same as pairs), the
  * hub at (xh, zh). A run
  * of segments inside the disk, continuing one another, takes the short path:
  * the closest-point test and the ray walk, no clipping, no angle. */
-static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
-                         const double *XZ, size_t k0, size_t k1, double xh, double zh)
+static inline __attribute__((always_inline)) void
+fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double *XZ,
+             double len2_max, size_t k0, size_t k1, double xh, double zh, int track)
 {
     const double rf = t->rf, rf2 = rf * rf;
+    /* A segment's closest point to the hub lies inside it only if -ww < p.w
+     * < 0 (w = q - p), so only if |qq - pp| = |2 p.w + ww| < ww, with ww at
+     * most the profile's largest squared segment length. The computed qq,
+     * pp, p.w and ww differ from the exact ones by a few units in the last
+     * place of (rf + |w|)^2; the margin 1e-12 (rf^2 + ww) covers that many
+     * times over, so the test skips only segments the exact one would. */
+    const double wskip = len2_max + 1e-12 * (rf2 + len2_max);
     const double *rt = t->rtab + 2 * t->joff; /* rt[2 j] = cos, rt[2 j + 1] = sin of ray j */
     int *cj = t->cj;
     double *cr = t->cr, *cd = t->cdelta;
@@ -1030,7 +1139,8 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
         double rmin2 = f->rmin2;
         /* the closest point found in this run: 2 v for vertex v, 2 k + 1
          * inside segment k (its coordinates worked out after the run, by
-         * the same expressions) */
+         * the same expressions); kept only if track (f->cx, f->cz are
+         * otherwise left stale by the run: only rmin2 is kept) */
         size_t best = SIZE_MAX;
         int j = f->lj, nc = f->nc, lastj = f->lastj;
         double pp = qx * qx + qz * qz;
@@ -1038,32 +1148,43 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
          * products is rounded as the scalar products are, and each sum of
          * two is the same sum, so every value is the scalar one bit for bit. */
         const v2d hub = {xh, zh};
-        v2d vq = {qx, qz}, vp;
+        v2d vq = {qx, qz}, vp = vq;
         /* ray j + 1 (c, s), reloaded when j moves */
         v2d r1 = v2d_load(rt + 2 * j + 2);
-        for (; k < k1; k++) {
+        /* segment k from vertex k to vertex k + 1 at vk = XZ + 2 (k + 1) */
+        const double *vk = XZ + 2 * (k + 1), *const vend = XZ + 2 * (k1 + 1);
+        for (; vk != vend; vk += 2) {
             vp = vq;
-            vq = v2d_load(XZ + 2 * (k + 1)) - hub;
+            vq = v2d_load(vk) - hub;
             const v2d q2v = vq * vq;
             double qq = q2v[0] + q2v[1];
             if (!(qq <= rf2))
                 break;
             const v2d w = vq - vp;
             /* closest point: q, or inside the segment (p was seen already) */
-            if (qq < rmin2) {
-                rmin2 = qq;
-                best = 2 * (k + 1);
+            if (track) {
+                if (qq < rmin2) {
+                    rmin2 = qq;
+                    best = (size_t)(vk - XZ);
+                }
+            } else {
+                rmin2 = rmin2 < qq ? rmin2 : qq; /* the same: qq is not NaN */
             }
-            const v2d pwv = vp * w;
-            double pw = pwv[0] + pwv[1];
-            if (pw < 0) {
-                const v2d wwv = w * w;
-                double ww = wwv[0] + wwv[1];
-                if (pw > -ww) {
-                    double num = pp * ww - pw * pw;
-                    if (num < rmin2 * ww) {
-                        rmin2 = num / ww;
-                        best = 2 * k + 1;
+            /* inside the segment only if -ww < p.w < 0, so (qq - pp = 2 p.w
+             * + ww) only if |qq - pp| < ww <= wskip */
+            if (fabs(qq - pp) < wskip) {
+                const v2d pwv = vp * w;
+                double pw = pwv[0] + pwv[1];
+                if (pw < 0) {
+                    const v2d wwv = w * w;
+                    double ww = wwv[0] + wwv[1];
+                    if (pw > -ww) {
+                        double num = pp * ww - pw * pw;
+                        if (num < rmin2 * ww) {
+                            rmin2 = num / ww;
+                            if (track)
+                                best = (size_t)(vk - XZ) - 1;
+                        }
                     }
                 }
             }
@@ -1074,60 +1195,51 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
                 /* cpw = px wz - pz wx */
                 const v2d cp = vp * (v2d){w[1], w[0]};
                 const double cpw = cp[0] - cp[1];
-                do {
-                    j++;
-                    /* cross(e_j, w) = s wz + c wx, with r1 = (c, s) of ray j */
-                    const v2d ce = w * r1;
-                    double r = cpw / (ce[1] + ce[0]);
-                    if (r > 0 && r < rf) {
-                        if (j > lastj) { /* ray_hit's list, inline */
+                if (j >= lastj) {
+                    /* every ray passed continues the list (ray_hit, inline) */
+                    do {
+                        j++;
+                        /* cross(e_j, w) = s wz + c wx, with r1 = (c, s) of ray j */
+                        const v2d ce = w * r1;
+                        double r = cpw / (ce[1] + ce[0]);
+                        if (r > 0 && r < rf) {
                             cj[nc] = j;
                             cr[nc] = r;
                             cd[nc] = rf - r;
                             nc++;
                             lastj = j;
-                        } else {
-                            f->nc = nc;
-                            fan_keep(t, f, j, r);
-                            nc = f->nc;
-                            lastj = f->lastj;
                         }
-                    }
+                        r1 = v2d_load(rt + 2 * j + 2);
+                        dvv = vq * r1;
+                    } while (dvv[0] + dvv[1] >= 0);
+                } else {
+                    f->nc = nc;
+                    f->lastj = lastj;
+                    j = fan_walk_up(t, f, j, cpw, w, vq);
+                    nc = f->nc;
+                    lastj = f->lastj;
                     r1 = v2d_load(rt + 2 * j + 2);
-                    dvv = vq * r1;
-                } while ((dv = dvv[0] + dvv[1]) >= 0);
+                }
             } else {
                 const v2d r0 = v2d_load(rt + 2 * j);
                 const v2d d0 = vq * r0;
-                if ((dv = d0[0] + d0[1]) <= 0) {
-                    qx = vq[0];
-                    qz = vq[1];
-                    px = vp[0];
-                    pz = vp[1];
-                    const double wx = w[0], wz = w[1];
+                if (d0[0] + d0[1] <= 0) {
                     f->nc = nc;
                     f->lastj = lastj;
-                    if (dv < 0) {
-                        const double cpw = px * wz - pz * wx;
-                        do {
-                            ray_cross(t, f, j, cpw, wx, wz);
-                            j--;
-                        } while ((dv = qx * rt[2 * j] + qz * rt[2 * j + 1]) < 0);
-                    }
-                    if (dv == 0) /* q exactly on ray j */
-                        ray_hit(t, f, j, qx * rt[2 * j + 1] - qz * rt[2 * j]);
+                    j = fan_walk_down(t, f, j, vp, vq);
                     nc = f->nc;
                     lastj = f->lastj;
                     r1 = v2d_load(rt + 2 * j + 2);
                 }
             }
         }
+        k = (size_t)(vk - XZ) / 2 - 1;
         px = vp[0];
         pz = vp[1];
         qx = vq[0];
         qz = vq[1];
         f->rmin2 = rmin2;
-        if (best != SIZE_MAX) {
+        if (track && best != SIZE_MAX) {
             const size_t v = best / 2;
             if (best % 2 == 0) {
                 f->cx = X[v] - xh;
@@ -1154,6 +1266,23 @@ static void fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z,
             k++;
         }
     }
+}
+
+/* The whole walk of a solve: the level ground before the profile if the
+ * window [xl, xr] starts before it, segments k0 .. k1 - 1, the level ground
+ * after it; the closest point of the runs kept only if track. */
+static inline __attribute__((always_inline)) void fan_walk(bs_tire *t, const bs_profile *p,
+                                                           fan *f, double xh, double zh,
+                                                           double xl, double xr, size_t k0,
+                                                           size_t k1, int track)
+{
+    const double *X = p->x, *Z = p->z;
+    const size_t n = p->n;
+    if (xl < X[0])
+        fan_segment(t, f, xl - 1.0 - xh, Z[0] - zh, X[0] - xh, Z[0] - zh);
+    fan_polyline(t, f, X, Z, p->xz, p->seg_len2_max, k0, k1, xh, zh, track);
+    if (xr > X[n - 1])
+        fan_segment(t, f, X[n - 1] - xh, Z[n - 1] - zh, xr + 1.0 - xh, Z[n - 1] - zh);
 }
 
 /* The candidates of the walk, in increasing signed index j: from the list
@@ -1262,20 +1391,37 @@ static int list_free_inside(const bs_tire *t, int k, int kn)
         return -1;
     const double a = cdelta[k], b = cdelta[kn];
     const double inv = 1.0 / om[2 * m + 2];
+    /* Two candidates at a time (v2d), p and p + 1: the tables om2, rqp and
+     * rom2 hold the same values as qp and om, so that qp[p], om[2 (m + 1 -
+     * p)], qp[m + 1 - p] and om[2 p] of consecutive p sit side by side
+     * (om[2 (m + 1 - p)] = rom2[s0 + p], qp[m + 1 - p] = rqp[s0 + p]); each
+     * lane is the scalar expression, operation for operation. */
+    const double *om2 = t->om2, *rqp = t->rqp + (n - m - 1), *rom2 = t->rom2 + (n - m - 1);
+    const v2d av = {a, a}, bv = {b, b}, iv = {inv, inv};
+#define FREE_DK(p) ((a * qp[p] * om[2 * (m + 1 - (p))] + b * qp[m + 1 - (p)] * om[2 * (p)]) * inv)
+#define FREE_DK2(p)                                                                               \
+    ((av * v2d_load(qp + (p)) * v2d_load(rom2 + (p)) + bv * v2d_load(rqp + (p)) * v2d_load(om2 + (p))) * iv)
     const int fend = kn > k ? kn : nc;
-    for (int f = k + 1; f < fend; f++) {
-        const int p = f - k;
-        double dk = (a * qp[p] * om[2 * (m + 1 - p)] + b * qp[m + 1 - p] * om[2 * p]) * inv;
-        if (dk < cdelta[f])
-            return f;
+    int f = k + 1;
+    for (; f + 1 < fend; f += 2) {
+        const v2l in = FREE_DK2(f - k) < v2d_load(cdelta + f);
+        if (in[0] | in[1])
+            return in[0] ? f : f + 1;
     }
-    if (kn <= k)
-        for (int f = kn - 1; f >= 0; f--) {
-            const int p = f - k + n;
-            double dk = (a * qp[p] * om[2 * (m + 1 - p)] + b * qp[m + 1 - p] * om[2 * p]) * inv;
-            if (dk < cdelta[f])
-                return f;
+    if (f < fend && FREE_DK(f - k) < cdelta[f])
+        return f;
+    if (kn <= k) {
+        /* nearest to kn first: the pairs (f - 1, f) going down */
+        for (f = kn - 1; f >= 1; f -= 2) {
+            const v2l in = FREE_DK2(f - 1 - k + n) < v2d_load(cdelta + f - 1);
+            if (in[0] | in[1])
+                return in[1] ? f : f - 1;
         }
+        if (f == 0 && FREE_DK(n - k) < cdelta[0])
+            return 0;
+    }
+#undef FREE_DK
+#undef FREE_DK2
     return -1;
 }
 
@@ -1541,7 +1687,7 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     }
     if (t->flat_pending)
         flat_materialize(t); /* its contact set warm-starts this solve */
-    const double *X = p->x, *Z = p->z;
+    const double *X = p->x;
     const size_t n = p->n;
     fan f = {INFINITY, 0, 0, NAN, NAN, 0, 1, 0, INT_MIN, INT_MAX, INT_MIN};
     double xl = xh - rf, xr = xh + rf;
@@ -1553,20 +1699,23 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         xl = xh - hw;
         xr = xh + hw;
     }
-    size_t k0;
-    if (xl < X[0]) {
-        fan_segment(t, &f, xl - 1.0 - xh, Z[0] - zh, X[0] - xh, Z[0] - zh);
-        k0 = 0;
-    } else {
-        k0 = bs_profile_locate_near(p, xl, &t->hint[3]);
-    }
+    const size_t k0 = xl < X[0] ? 0 : bs_profile_locate_near(p, xl, &t->hint[3]);
     /* segments k0..k1-1 between vertices whose x reaches into [xl, xr] */
     size_t k1 = xr < X[n - 1] ? bs_profile_locate_near(p, xr, &t->hint[4]) + 1 : n - 1;
     if (k1 > n - 1)
         k1 = n - 1;
-    fan_polyline(t, &f, X, Z, p->xz, k0, k1, xh, zh);
-    if (xr > X[n - 1])
-        fan_segment(t, &f, X[n - 1] - xh, Z[n - 1] - zh, xr + 1.0 - xh, Z[n - 1] - zh);
+    fan_walk(t, p, &f, xh, zh, xl, xr, k0, k1, 0);
+    double rmin = sqrt(f.rmin2);
+    if (rmin > 0 && isfinite(rmin) && rmin < t->def.rim_radius) {
+        /* rim contact: its direction needs the closest point, which the
+         * walk above kept only outside runs. The same walk again, keeping
+         * it: every crossing, distance and decision comes out the same
+         * (the listed ones overwritten by themselves, rho's minima taken
+         * again over the same values). */
+        fan f1 = {INFINITY, 0, 0, NAN, NAN, 0, 1, 0, INT_MIN, INT_MAX, INT_MIN};
+        fan_walk(t, p, &f1, xh, zh, xl, xr, k0, k1, 1);
+        f = f1;
+    }
     t->hx = xh;
     t->hz = zh;
     int w = warm_solve(t, &f, res);
@@ -1574,7 +1723,6 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         gather(t, &f);
     if (w != 1)
         solve_lcp(t, res, 1);
-    double rmin = sqrt(f.rmin2);
     if (rmin > 0 && isfinite(rmin))
         rim_force(t, rmin, f.cx / rmin, f.cz / rmin, res);
     else
