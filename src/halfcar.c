@@ -293,7 +293,8 @@ static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_
         double c, cd;
         compression(s, i, y, &c, &cd);
         s->comp[i] = c;
-        s->fs[i] = bs_suspension_force(s->sus[i], c, cd);
+        double fd;
+        s->fs[i] = bs_suspension_force_parts(s->sus[i], c, cd, &fd);
         if (at && at->step[i].interpolate) {
             bs_sample_step_tire(&at->step[i], at->t, y[BS_HS_ZF + 2 * i],
                                 wheel_fz(s, i, s->fs[i], at->yd), &s->tr[i]);
@@ -302,7 +303,7 @@ static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_
         fx += nt * s->tr[i].fx;
         if (!at) {
             power += nt * (s->tr[i].fx * y[BS_HS_VX] + s->tr[i].fz * y[BS_HS_VF + 2 * i]);
-            dissip += bs_suspension_damper_force(s->sus[i], cd) * cd;
+            dissip += fd * cd;
         }
     }
     double fbody = s->fs[0] + s->fs[1];
@@ -376,12 +377,14 @@ static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_
 static int eval(bs_half_sim *s, const double y[], double f[])
 {
     s->rhs_evals++;
+    /* y - y is 0 for a finite y and NaN otherwise: one test for the state */
+    double nf = 0.0;
     for (int k = 0; k < s->nstate; k++)
-        if (!isfinite(y[k])) {
-            s->st = bs_error_set(&s->err, BS_ENUMERIC,
-                                 "the state became non-finite (NaN or infinity)");
-            return GSL_EBADFUNC;
-        }
+        nf += y[k] - y[k];
+    if (nf != 0.0) {
+        s->st = bs_error_set(&s->err, BS_ENUMERIC, "the state became non-finite (NaN or infinity)");
+        return GSL_EBADFUNC;
+    }
     for (int i = 0; i < 2; i++)
         if (solve_tire(s, i, y) != GSL_SUCCESS)
             return GSL_EBADFUNC;
@@ -821,16 +824,19 @@ static int sample(sampler *sp, double t, const double y[])
     upd_max(&m->body_pitch_max_rad, y[BS_HS_TH], first);
     upd_min(&m->body_pitch_min_rad, y[BS_HS_TH], first);
     upd_max(&m->body_pitch_acc_max_rads2, fabs(f[BS_HS_W]), first);
+    /* the series row, only when a series is kept (ROW stores the next column) */
     double row[MAX_COLS];
     size_t c = 0;
-    row[c++] = t;
-    row[c++] = y[BS_HS_X];
-    row[c++] = y[BS_HS_VX];
-    row[c++] = y[BS_HS_Z];
-    row[c++] = y[BS_HS_TH];
-    row[c++] = azb;
-    row[c++] = axb;
-    row[c++] = f[BS_HS_W];
+    const int keep = sp->ser != NULL;
+#define ROW(v) do { if (keep) row[c++] = (v); } while (0)
+    ROW(t);
+    ROW(y[BS_HS_X]);
+    ROW(y[BS_HS_VX]);
+    ROW(y[BS_HS_Z]);
+    ROW(y[BS_HS_TH]);
+    ROW(azb);
+    ROW(axb);
+    ROW(f[BS_HS_W]);
     for (int i = 0; i < 2; i++) {
         const bs_tire_result *tr = &s->tr[i];
         bs_axle_summary *ax = &m->axle[i];
@@ -848,17 +854,17 @@ static int sample(sampler *sp, double t, const double y[])
         int airborne = tr->contact_nodes == 0 && tr->fz <= 0.0;
         bs_event_track(&sp->log, &sp->lift[i], BS_EVENT_LIFTOFF, i, airborne, t, xh, &ax->liftoff_s);
         bs_event_track(&sp->log, &sp->rim[i], BS_EVENT_RIM_CONTACT, i, tr->rim_contact, t, xh, NULL);
-        int stop = bs_suspension_stop_state(s->sus[i], comp);
+        int stop = bs_axle_stop_state(&d->axle[i], comp);
         ax->bump_stop_hits += bs_event_track(&sp->log, &sp->bump[i], BS_EVENT_BUMP_STOP, i, stop > 0, t, xh, NULL);
         ax->rebound_stop_hits +=
             bs_event_track(&sp->log, &sp->rebound[i], BS_EVENT_REBOUND_STOP, i, stop < 0, t, xh, NULL);
-        row[c++] = s->stat.hub_height[i] + y[BS_HS_ZF + 2 * i];
-        row[c++] = azw;
-        row[c++] = tr->fx;
-        row[c++] = tr->fz;
-        row[c++] = comp;
-        row[c++] = tr->deflection;
-        row[c++] = tr->contact_nodes;
+        ROW(s->stat.hub_height[i] + y[BS_HS_ZF + 2 * i]);
+        ROW(azw);
+        ROW(tr->fx);
+        ROW(tr->fz);
+        ROW(comp);
+        ROW(tr->deflection);
+        ROW(tr->contact_nodes);
     }
     if (d->ground_clearance > 0) {
         double cl = clearance(s, y);
@@ -866,7 +872,7 @@ static int sample(sampler *sp, double t, const double y[])
         if (bs_event_track(&sp->log, &sp->scrape, BS_EVENT_SCRAPE, -1, cl <= 0.0, t, y[BS_HS_X],
                            NULL))
             m->scrape = 1;
-        row[c++] = cl;
+        ROW(cl);
     }
     for (int k = 0; k < d->nseats; k++) {
         bs_seat_summary *ss = &m->seat[k];
@@ -878,22 +884,23 @@ static int sample(sampler *sp, double t, const double y[])
         upd_min(&ss->az_min_ms2, az, first);
         upd_max(&ss->ax_max_ms2, ax, first);
         upd_min(&ss->ax_min_ms2, ax, first);
-        row[c++] = floor_az;
-        row[c++] = az;
-        row[c++] = ax;
+        ROW(floor_az);
+        ROW(az);
+        ROW(ax);
         if (s->seat_head[k] >= 0) {
             double ah = f[seat_mass_index(s, s->seat_head[k]) + 1];
             upd_max(&ss->head_az_max_ms2, fabs(ah), first);
-            row[c++] = ah;
+            ROW(ah);
         }
         const double acc[BS_COMFORT_AXES] = {ax, 0.0, az};
         bs_comfort_push(s->comfort[k], acc);
         bs_comfort_push(s->band[k], acc);
         bs_dri_push(s->dri[k], az);
     }
+#undef ROW
     sp->last_t = t;
     sp->next++;
-    if (sp->ser && bs_channels_append(sp->ser, row, &s->err) != BS_OK) {
+    if (keep && bs_channels_append(sp->ser, row, &s->err) != BS_OK) {
         s->st = s->err.status;
         return 0;
     }
@@ -1016,7 +1023,7 @@ bs_status bs_half_sim_run(bs_half_sim *s, double speed_ms, bs_channels *series,
             bs_sample_step_check(st, s->kt[i], ym[BS_HS_ZF + 2 * i], fzm,
                                  BS_SAMPLE_FZ_TOL * s->tire_load[i]);
         }
-        if (!bs_sample_hermite((size_t)s->se, sp.dt, &sp.next, t0, yp, fp, t, y, f, ys, yds,
+        if (!bs_sample_hermite((size_t)s->se, BS_HS_VF, sp.dt, &sp.next, t0, yp, fp, t, y, f, ys, yds,
                                sample_cb, &sp))
             goto fail;
         if (!cleared && y[BS_HS_X] > x_clear) {

@@ -147,7 +147,8 @@ void bs_integrator_stats(const bs_integrator *it, long *steps, long *failed)
     }
 }
 
-int bs_sample_hermite(size_t n, double dt, long *next, double t0, const double *restrict y0,
+int bs_sample_hermite(size_t n, size_t d0, double dt, long *next, double t0,
+                      const double *restrict y0,
                       const double *restrict f0, double t1, const double *restrict y1,
                       const double *restrict f1, double *restrict y, double *restrict yd,
                       bs_sample_fn fn, void *user)
@@ -167,10 +168,10 @@ int bs_sample_hermite(size_t n, double dt, long *next, double t0, const double *
         double h01 = -2 * th3 + 3 * th2, h11 = (th3 - th2) * h;
         /* d/dt: (6 th^2 - 6 th) (y1 - y0) / h + (3 th^2 - 4 th + 1) f0 + (3 th^2 - 2 th) f1 */
         double g = h > 0 ? 6 * (th - th2) / h : 0.0, g0 = 3 * th2 - 4 * th + 1, g1 = 3 * th2 - 2 * th;
-        for (size_t k = 0; k < n; k++) {
+        for (size_t k = 0; k < n; k++)
             y[k] = h00 * y0[k] + h10 * f0[k] + h01 * y1[k] + h11 * f1[k];
+        for (size_t k = d0; k < n; k++)
             yd[k] = g * (y1[k] - y0[k]) + g0 * f0[k] + g1 * f1[k];
-        }
         if (!fn(user, ts, y, yd))
             return 0;
     }

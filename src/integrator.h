@@ -46,9 +46,12 @@ typedef int (*bs_sample_fn)(void *user, double t, const double y[], const double
  * derivative (which meets f0 and f1 at the ends and has the step's mean
  * slope (y1 - y0) / h), for the first n states (the samples need no more:
  * the energy integrals come last and are read at the end of the run) into
- * y and yd (room for n values each; the rest of y is left as it is).
- * Returns 0 when fn stopped. */
-int bs_sample_hermite(size_t n, double dt, long *next, double t0, const double *restrict y0,
+ * y and yd (room for n values each; the rest of y is left as it is); the
+ * derivative only from state d0 on (the samples need the wheels' and what
+ * follows them; yd[k] for k < d0 is left as it is). Returns 0 when fn
+ * stopped. */
+int bs_sample_hermite(size_t n, size_t d0, double dt, long *next, double t0,
+                      const double *restrict y0,
                       const double *restrict f0, double t1, const double *restrict y1,
                       const double *restrict f1, double *restrict y, double *restrict yd,
                       bs_sample_fn fn, void *user);

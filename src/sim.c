@@ -611,7 +611,7 @@ bs_status bs_sim_run(bs_sim *s, double speed_ms, bs_series *series, bs_run_summa
                                  wheel_fz(s, suspension_force(s, ym), ym + SWT),
                                  BS_SAMPLE_FZ_TOL * s->load);
         }
-        if (!bs_sample_hermite(SWT, sp.dt, &sp.next, t0, yp, fp, t, y, f, ys, yds, sample_cb, &sp))
+        if (!bs_sample_hermite(SWT, SVZF, sp.dt, &sp.next, t0, yp, fp, t, y, f, ys, yds, sample_cb, &sp))
             goto fail;
         if (!cleared && y[SX] > x_clear) {
             cleared = 1;

@@ -494,6 +494,13 @@ double bs_suspension_force(const bs_suspension *s, double c, double cdot)
     return s->d.spring_stiffness * c + bs_suspension_damper_force(s, cdot) + stops_force(s, c);
 }
 
+double bs_suspension_force_parts(const bs_suspension *s, double c, double cdot, double *damper)
+{
+    double fd = bs_suspension_damper_force(s, cdot);
+    *damper = fd;
+    return s->d.spring_stiffness * c + fd + stops_force(s, c);
+}
+
 double bs_suspension_elastic_energy(const bs_suspension *s, double c)
 {
     const bs_axle_def *d = &s->d;
@@ -514,9 +521,5 @@ double bs_suspension_elastic_energy(const bs_suspension *s, double c)
 
 int bs_suspension_stop_state(const bs_suspension *s, double c)
 {
-    if (s->d.travel_compression > 0 && c > s->d.travel_compression)
-        return 1;
-    if (s->d.travel_extension > 0 && c < -s->d.travel_extension)
-        return -1;
-    return 0;
+    return bs_axle_stop_state(&s->d, c);
 }

@@ -78,12 +78,24 @@ void bs_suspension_free(bs_suspension *s);
 double bs_suspension_force(const bs_suspension *s, double c, double cdot);
 /* The damper's part of it (N); F * cdot >= 0, F(0) = 0. */
 double bs_suspension_damper_force(const bs_suspension *s, double cdot);
+/* bs_suspension_force, with its damper part also in *damper (N): one
+ * evaluation of the damper for both (the same values as the two calls). */
+double bs_suspension_force_parts(const bs_suspension *s, double c, double cdot, double *damper);
 /* Exact elastic energy (J) of spring and stops from 0 to c: the integral of
  * the non-damper force, bs_suspension_force(s, c, 0). */
 double bs_suspension_elastic_energy(const bs_suspension *s, double c);
 /* +1 on the bump stop (c > travel_compression > 0), -1 on the rebound stop
  * (c < -travel_extension < 0), 0 otherwise. */
 int bs_suspension_stop_state(const bs_suspension *s, double c);
+/* The same from the axle's definition, inline (asked at every output sample). */
+static inline int bs_axle_stop_state(const bs_axle_def *d, double c)
+{
+    if (d->travel_compression > 0 && c > d->travel_compression)
+        return 1;
+    if (d->travel_extension > 0 && c < -d->travel_extension)
+        return -1;
+    return 0;
+}
 
 #ifdef __cplusplus
 }
