@@ -163,6 +163,14 @@ static void check(const outcome *o)
     assert_true(o->evals[1] < 0.8 * o->evals[0]);
 }
 
+/* One vehicle file over one bump file, both ways, checked. */
+static void check_pair(const char *vehicle, const char *bump, const char *const *sets)
+{
+    const char *files[] = {vehicle, bump, NULL};
+    outcome o = both_ways(files, sets);
+    check(&o);
+}
+
 /* The paper's study: the quarter car coasting over the 0.9 m circular bump
  * at 8, 25 and 40 km/h. */
 static void paper_study(void **state)
@@ -179,12 +187,8 @@ static void quarter_car_corners(void **state)
 {
     (void)state;
     const char *sets[] = {"run.speeds_kmh=10,30,60", NULL};
-    const char *cleat[] = {DATA "/paper.ini", DATA "/bumps/cleat.ini", NULL};
-    outcome o = both_ways(cleat, sets);
-    check(&o);
-    const char *step[] = {DATA "/paper.ini", DATA "/bumps/step-up.ini", NULL};
-    o = both_ways(step, sets);
-    check(&o);
+    check_pair(DATA "/paper.ini", DATA "/bumps/cleat.ini", sets);
+    check_pair(DATA "/paper.ini", DATA "/bumps/step-up.ini", sets);
 }
 
 /* The half car with its seated occupants: the medium car's driver on the
@@ -194,12 +198,8 @@ static void half_car_seats(void **state)
 {
     (void)state;
     const char *sets[] = {"run.speeds_kmh=10,30,60", "run.speed_mode=constant", NULL};
-    const char *car[] = {DATA "/vehicles/medium-car.ini", DATA "/bumps/watts-hump.ini", NULL};
-    outcome o = both_ways(car, sets);
-    check(&o);
-    const char *moto[] = {DATA "/vehicles/motorcycle.ini", DATA "/bumps/thai-short.ini", NULL};
-    o = both_ways(moto, sets);
-    check(&o);
+    check_pair(DATA "/vehicles/medium-car.ini", DATA "/bumps/watts-hump.ini", sets);
+    check_pair(DATA "/vehicles/motorcycle.ini", DATA "/bumps/thai-short.ini", sets);
 }
 
 int main(void)
