@@ -1289,6 +1289,19 @@ static inline __attribute__((always_inline)) void fan_walk(bs_tire *t, const bs_
  * (its distances turned into delta = rf - rho) or from rho over [jmin,
  * jmax] (reset there); the warm-started contact nodes among them are
  * linked (link_contacts). */
+/* Links candidate k, warm-started in contact, after the last one linked
+ * (as link_contacts would); *na counts them. */
+static inline void link_warm(int k, int *cnext, int *cprev, int *first, int *last, int *na)
+{
+    if (*last >= 0)
+        cnext[*last] = k;
+    else
+        *first = k;
+    cprev[k] = *last;
+    *last = k;
+    (*na)++;
+}
+
 static void gather(bs_tire *t, fan *f)
 {
     const double rf = t->rf;
@@ -1310,15 +1323,8 @@ static void gather(bs_tire *t, fan *f)
             int i = jnode[cj[k]];
             unsigned char a = prev[i]; /* warm start */
             cact[k] = a;
-            if (a) { /* linked as link_contacts would */
-                if (last >= 0)
-                    cnext[last] = k;
-                else
-                    first = k;
-                cprev[k] = last;
-                last = k;
-                na++;
-            }
+            if (a)
+                link_warm(k, cnext, cprev, &first, &last, &na);
         }
     } else {
         nc = 0;
@@ -1333,15 +1339,8 @@ static void gather(bs_tire *t, fan *f)
                 cdelta[nc] = rf - r;
                 unsigned char a = prev[i]; /* warm start */
                 cact[nc] = a;
-                if (a) { /* linked as link_contacts would */
-                    if (last >= 0)
-                        cnext[last] = nc;
-                    else
-                        first = nc;
-                    cprev[nc] = last;
-                    last = nc;
-                    na++;
-                }
+                if (a)
+                    link_warm(nc, cnext, cprev, &first, &last, &na);
                 nc++;
                 rho[i] = rf;
             }
