@@ -277,7 +277,6 @@ struct bs_sim {
     bs_tire_result tr;   /* tyre result of the last evaluation */
     double tr_x, tr_z;   /* m, the state's x and dz_f at which tr was solved */
     double kt;           /* N/m, the tyre's radial stiffness at the static load (interpolation) */
-    double fs;           /* N, suspension force of the last evaluation */
 };
 
 /* The suspension force (N) at state y. */
@@ -291,7 +290,6 @@ static void accelerations(bs_sim *s, const double y[], double f[])
 {
     const bs_vehicle_def *v = &s->veh;
     double fs = suspension_force(s, y);
-    s->fs = fs;
     f[SX] = y[SVX];
     f[SVX] = s->run.speed_mode == BS_SPEED_COAST ? s->tr.fx / s->mtot : 0.0;
     f[SZV] = y[SVZV];
