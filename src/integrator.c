@@ -1,6 +1,7 @@
 /* Time integration, output sampling and event logs of a crossing. */
 #include "integrator.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,11 +17,14 @@ struct bs_integrator {
     gsl_odeiv2_system sys;
     gsl_odeiv2_step *step;
     gsl_odeiv2_control *con;
-    gsl_odeiv2_evolve *evo;
+    unsigned ord;   /* the stepper's order, as GSL's control uses it */
     double h;       /* s, the adaptive step size carried from step to step */
     long rk4_steps;
+    long tries;     /* adaptive: steps tried (the rejected ones included) */
+    long failed;    /* adaptive: steps rejected */
     long used;      /* steps counted against run.max_steps */
     double *k2, *k3, *k4, *yt;
+    double *y0, *yerr, *fout; /* adaptive: the state before a try, its error, f at its end */
 };
 
 static int rhs(double t, const double y[], double f[], void *params)
@@ -52,15 +56,18 @@ bs_integrator *bs_integrator_create(const bs_run_def *run, size_t n, bs_ode_fn f
     it->sys.params = it;
     it->step = gsl_odeiv2_step_alloc(T, n);
     it->con = gsl_odeiv2_control_y_new(run->abs_tol, run->rel_tol);
-    it->evo = gsl_odeiv2_evolve_alloc(n);
-    it->k2 = malloc(4 * n * sizeof *it->k2);
-    if (!it->step || !it->con || !it->evo || !it->k2) {
+    it->k2 = malloc(7 * n * sizeof *it->k2);
+    if (!it->step || !it->con || !it->k2) {
         bs_integrator_free(it);
         return NULL;
     }
+    it->ord = gsl_odeiv2_step_order(it->step);
     it->k3 = it->k2 + n;
     it->k4 = it->k3 + n;
     it->yt = it->k4 + n;
+    it->y0 = it->yt + n;
+    it->yerr = it->y0 + n;
+    it->fout = it->yerr + n;
     return it;
 }
 
@@ -72,8 +79,6 @@ void bs_integrator_free(bs_integrator *it)
         gsl_odeiv2_step_free(it->step);
     if (it->con)
         gsl_odeiv2_control_free(it->con);
-    if (it->evo)
-        gsl_odeiv2_evolve_free(it->evo);
     free(it->k2);
     free(it);
 }
@@ -83,7 +88,8 @@ void bs_integrator_reset(bs_integrator *it)
     it->h = it->run.method == BS_METHOD_RK4 ? it->run.step : it->run.max_step * 0.25;
     it->rk4_steps = 0;
     it->used = 0;
-    gsl_odeiv2_evolve_reset(it->evo);
+    it->tries = 0;
+    it->failed = 0;
     gsl_odeiv2_step_reset(it->step);
 }
 
@@ -113,6 +119,88 @@ static int rk4_step(bs_integrator *it, double h, double y[], const double f0[], 
     return it->fn(it->user, y, f1);
 }
 
+/* The largest ratio of a try's error estimate to its error level, as GSL's
+ * y control (gsl_odeiv2_control_y_new) measures it: D0 = abs_tol + rel_tol |y|. */
+static double error_ratio(const bs_integrator *it, const double y[], const double yerr[])
+{
+    const double ea = it->run.abs_tol, er = it->run.rel_tol;
+    double rmax = DBL_MIN;
+    for (size_t i = 0; i < it->n; i++) {
+        double r = fabs(yerr[i]) / fabs(er * fabs(y[i]) + ea);
+        rmax = r > rmax ? r : rmax;
+    }
+    return rmax;
+}
+
+/* One adaptive step from (*t, y, f = f(y)) toward t1: GSL's stepper, tried
+ * and retried as gsl_odeiv2_evolve_apply does with GSL's standard step-size
+ * control (accept at error ratio <= 1.1; shrink by 0.9 r^(-1/q), at most 5x;
+ * grow by 0.9 r^(-1/(q+1)), at most 5x, below ratio 0.5), except that f is
+ * evaluated at the end of an accepted try only: a rejected try costs the
+ * stepper's stages and no more. */
+static int adaptive_step(bs_integrator *it, double *t, double t1, double y[], double f[])
+{
+    const size_t n = it->n;
+    const double t0 = *t, dt = t1 - t0;
+    double h0 = it->h;
+    memcpy(it->y0, y, n * sizeof y[0]);
+    for (;;) {
+        int final_step = h0 > dt;
+        if (final_step)
+            h0 = dt;
+        int st = gsl_odeiv2_step_apply(it->step, t0, h0, y, it->yerr,
+                                       it->step->type->can_use_dydt_in ? f : NULL, NULL, &it->sys);
+        if (st == GSL_EFAULT || st == GSL_EBADFUNC)
+            return st;
+        if (st != GSL_SUCCESS) { /* the stepper could not take it: halve */
+            double h_old = h0;
+            h0 *= 0.5;
+            if (fabs(h0) < fabs(h_old) && t0 + h0 != t0) {
+                memcpy(y, it->y0, n * sizeof y[0]);
+                it->failed++;
+                continue;
+            }
+            it->h = h0;
+            return st;
+        }
+        it->tries++;
+        double t_new = final_step ? t1 : t0 + h0;
+        double rmax = error_ratio(it, y, it->yerr);
+        if (rmax > 1.1) {
+            double r = 0.9 / pow(rmax, 1.0 / it->ord);
+            if (r < 0.2)
+                r = 0.2;
+            double h_old = h0;
+            h0 = r * h_old;
+            if (fabs(h0) < fabs(h_old) && t_new + h0 != t_new) {
+                memcpy(y, it->y0, n * sizeof y[0]);
+                it->failed++;
+                continue;
+            }
+            it->h = h0;
+            return GSL_FAILURE;
+        }
+        st = it->fn(it->user, y, it->fout);
+        if (st != GSL_SUCCESS) {
+            memcpy(y, it->y0, n * sizeof y[0]);
+            return st;
+        }
+        memcpy(f, it->fout, n * sizeof f[0]);
+        if (rmax < 0.5) {
+            double r = 0.9 / pow(rmax, 1.0 / (it->ord + 1.0));
+            if (r > 5.0)
+                r = 5.0;
+            if (r < 1.0)
+                r = 1.0;
+            h0 *= r;
+        }
+        if (!final_step)
+            it->h = h0;
+        *t = t_new;
+        return GSL_SUCCESS;
+    }
+}
+
 int bs_integrator_step(bs_integrator *it, double *t, double t_end, double y[], double f[])
 {
     if (it->run.method == BS_METHOD_RK4) {
@@ -128,12 +216,7 @@ int bs_integrator_step(bs_integrator *it, double *t, double t_end, double y[], d
     double t1 = *t + it->run.max_step;
     if (t1 > t_end)
         t1 = t_end;
-    int gs = gsl_odeiv2_evolve_apply(it->evo, it->con, it->step, &it->sys, t, t1, &it->h, y);
-    /* the stepper has just evaluated f at the new y (dydt_out, the next
-     * step's first stage): no second evaluation */
-    if (gs == GSL_SUCCESS)
-        memcpy(f, it->evo->dydt_out, it->n * sizeof f[0]);
-    return gs;
+    return adaptive_step(it, t, t1, y, f);
 }
 
 void bs_integrator_stats(const bs_integrator *it, long *steps, long *failed)
@@ -142,8 +225,8 @@ void bs_integrator_stats(const bs_integrator *it, long *steps, long *failed)
         *steps = it->rk4_steps;
         *failed = 0;
     } else {
-        *steps = (long)it->evo->count;
-        *failed = (long)it->evo->failed_steps;
+        *steps = it->tries;
+        *failed = it->failed;
     }
 }
 
