@@ -230,19 +230,21 @@ void bs_integrator_stats(const bs_integrator *it, long *steps, long *failed)
     }
 }
 
-int bs_sample_hermite(size_t n, size_t d0, double dt, long *next, double t0,
-                      const double *restrict y0,
-                      const double *restrict f0, double t1, const double *restrict y1,
-                      const double *restrict f1, double *restrict y, double *restrict yd,
-                      bs_sample_fn fn, void *user)
+/* bs_sample_hermite's any-size path: the interpolant's weights worked out
+ * at each sample. */
+int bs_sample_hermite_any(size_t n, size_t d0, double dt, long *next, double t0,
+                          const double *restrict y0, const double *restrict f0, double t1,
+                          const double *restrict y1, const double *restrict f1,
+                          double *restrict y, double *restrict yd, bs_sample_fn fn, void *user)
 {
     double h = t1 - t0;
+    double ts = *next * dt;
     for (;;) {
-        double ts = *next * dt;
         if (ts > t1 * (1 + 1e-15))
             break;
         if (ts < t0) { /* cannot happen: grid times are visited in order */
             (*next)++;
+            ts = *next * dt;
             continue;
         }
         double th = h > 0 ? (ts - t0) / h : 1.0;
@@ -255,8 +257,9 @@ int bs_sample_hermite(size_t n, size_t d0, double dt, long *next, double t0,
             y[k] = h00 * y0[k] + h10 * f0[k] + h01 * y1[k] + h11 * f1[k];
         for (size_t k = d0; k < n; k++)
             yd[k] = g * (y1[k] - y0[k]) + g0 * f0[k] + g1 * f1[k];
-        if (!fn(user, ts, y, yd))
+        if (!fn(user, ts, y, yd)) /* fn moves *next on */
             return 0;
+        ts = *next * dt;
     }
     return 1;
 }

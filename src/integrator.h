@@ -41,6 +41,17 @@ bs_status bs_integrator_budget(bs_integrator *it, double t, const char *what, do
  * derivative yd; 0 stops. */
 typedef int (*bs_sample_fn)(void *user, double t, const double y[], const double yd[]);
 
+/* The states whose interpolant's coefficients bs_sample_hermite keeps on
+ * the stack; more take bs_sample_hermite_any (the same polynomial, summed
+ * another way, at each sample). */
+#define BS_HERMITE_MAX 64
+
+/* bs_sample_hermite for any n (the inline path below takes n <= BS_HERMITE_MAX). */
+int bs_sample_hermite_any(size_t n, size_t d0, double dt, long *next, double t0,
+                          const double *restrict y0, const double *restrict f0, double t1,
+                          const double *restrict y1, const double *restrict f1,
+                          double *restrict y, double *restrict yd, bs_sample_fn fn, void *user);
+
 /* Calls fn at every grid time next*dt in (t0, t1] (next counts up) with the
  * cubic Hermite interpolant of the step (t0, y0, f0) -> (t1, y1, f1) and its
  * derivative (which meets f0 and f1 at the ends and has the step's mean
@@ -49,12 +60,56 @@ typedef int (*bs_sample_fn)(void *user, double t, const double y[], const double
  * y and yd (room for n values each; the rest of y is left as it is); the
  * derivative only from state d0 on (the samples need the wheels' and what
  * follows them; yd[k] for k < d0 is left as it is). Returns 0 when fn
- * stopped. */
-int bs_sample_hermite(size_t n, size_t d0, double dt, long *next, double t0,
-                      const double *restrict y0,
-                      const double *restrict f0, double t1, const double *restrict y1,
-                      const double *restrict f1, double *restrict y, double *restrict yd,
-                      bs_sample_fn fn, void *user);
+ * stopped. Inline, so that n and fn are the caller's constants. */
+static inline __attribute__((always_inline)) int
+bs_sample_hermite(size_t n, size_t d0, double dt, long *next, double t0, const double *restrict y0,
+                  const double *restrict f0, double t1, const double *restrict y1,
+                  const double *restrict f1, double *restrict y, double *restrict yd,
+                  bs_sample_fn fn, void *user)
+{
+    double h = t1 - t0;
+    double ts = *next * dt;
+    if (ts > t1 * (1 + 1e-15)) /* no sample in this step */
+        return 1;
+    if (n <= BS_HERMITE_MAX && h > 0) {
+        /* The interpolant in powers of th = (t - t0) / h, worked out once a
+         * step: y = a + th (b + th (c + th d)) with a = y0, b = h f0,
+         * c = 3 D - h (2 f0 + f1), d = h (f0 + f1) - 2 D, D = y1 - y0; its
+         * derivative (b + th (2 c + 3 th d)) / h. */
+        double cb[BS_HERMITE_MAX], cc[BS_HERMITE_MAX], cdd[BS_HERMITE_MAX];
+        double eb[BS_HERMITE_MAX], ec[BS_HERMITE_MAX], ed[BS_HERMITE_MAX];
+        const double inv_h = 1.0 / h;
+        for (size_t k = 0; k < n; k++) {
+            double D = y1[k] - y0[k], b = h * f0[k], e = h * f1[k];
+            cb[k] = b;
+            cc[k] = 3 * D - (2 * b + e);
+            cdd[k] = (b + e) - 2 * D;
+        }
+        for (size_t k = d0; k < n; k++) {
+            eb[k] = f0[k];
+            ec[k] = 2 * cc[k] * inv_h;
+            ed[k] = 3 * cdd[k] * inv_h;
+        }
+        for (;;) {
+            if (ts < t0) { /* cannot happen: grid times are visited in order */
+                (*next)++;
+                ts = *next * dt;
+                continue;
+            }
+            double th = (ts - t0) * inv_h;
+            for (size_t k = 0; k < n; k++)
+                y[k] = y0[k] + th * (cb[k] + th * (cc[k] + th * cdd[k]));
+            for (size_t k = d0; k < n; k++)
+                yd[k] = eb[k] + th * (ec[k] + th * ed[k]);
+            if (!fn(user, ts, y, yd)) /* fn moves *next on */
+                return 0;
+            ts = *next * dt;
+            if (ts > t1 * (1 + 1e-15))
+                return 1;
+        }
+    }
+    return bs_sample_hermite_any(n, d0, dt, next, t0, y0, f0, t1, y1, f1, y, yd, fn, user);
+}
 
 /* The tyre between the ends of an integrator step, for the output samples
  * inside it (run.sample_forces = interpolate; one per tyre). The ends are
