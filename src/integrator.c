@@ -309,25 +309,6 @@ void bs_sample_step_check(bs_sample_step *st, double kt, double z_mid, double fz
         st->interpolate = 0;
 }
 
-void bs_sample_step_tire(const bs_sample_step *st, double t, double z, double fz,
-                         bs_tire_result *out)
-{
-    const bs_tire_result *a = &st->a, *b = &st->b;
-    double th = (t - st->t0) * st->inv_h, u = 1.0 - th;
-    double dz = z - (u * st->z0 + th * st->z1); /* the hub off the chord */
-    out->fx = u * a->fx + th * b->fx;
-    out->fz = fz;
-    out->contact_nodes = (int)(u * a->contact_nodes + th * b->contact_nodes + 0.5);
-    out->contact_length = u * a->contact_length + th * b->contact_length;
-    out->deflection = u * a->deflection + th * b->deflection - dz;
-    out->rim_contact = 0;
-    out->rim_penetration = 0.0;
-    out->fx_rim = out->fz_rim = 0.0;
-    out->iterations = 0;
-    out->cold = 0;
-    out->flat = 1;
-}
-
 void bs_hermite_mid(size_t n, double h, const double y0[], const double f0[], const double y1[],
                     const double f1[], double y[], double yd[])
 {

@@ -10,6 +10,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "integrator.h"
+#include "vehicle_internal.h"
 
 /* States: x, x', dz_v, dz_v', dz_f, dz_f', and two energy integrals: the
  * work of the ground force on the hub and the energy the damper dissipated. */
@@ -282,7 +283,7 @@ struct bs_sim {
 /* The suspension force (N) at state y. */
 static double suspension_force(const bs_sim *s, const double y[])
 {
-    return bs_vehicle_suspension_force(&s->veh, y[SZF] - y[SZV], y[SVZF] - y[SVZV]);
+    return bs_vehicle_suspension_force_inline(&s->veh, y[SZF] - y[SZV], y[SVZF] - y[SVZV]);
 }
 
 /* Accelerations at state y with the tyre result s->tr. */

@@ -1,5 +1,6 @@
 /* The quarter vehicle: parameters and the suspension force. */
 #include "bumpsim/vehicle.h"
+#include "vehicle_internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -43,12 +44,7 @@ bs_status bs_vehicle_def_validate(const bs_vehicle_def *d, bs_error *err)
 
 double bs_vehicle_suspension_force(const bs_vehicle_def *d, double s, double sdot)
 {
-    double f = d->body_mass * d->gravity + d->spring_stiffness * s + d->damping * sdot;
-    if (d->travel_compression > 0 && s > d->travel_compression)
-        f += d->stop_stiffness * (s - d->travel_compression);
-    if (d->travel_extension > 0 && s < -d->travel_extension)
-        f += d->stop_stiffness * (s + d->travel_extension);
-    return f;
+    return bs_vehicle_suspension_force_inline(d, s, sdot);
 }
 
 double bs_vehicle_omega_max(const bs_vehicle_def *d, double kt, char *what, size_t size)
