@@ -531,6 +531,83 @@ int bs_profile_flat_under_near(const bs_profile *p, double xl, double xr, double
     return 1;
 }
 
+/* Squared distance from (px, pz) to the segment from a to b. */
+static double segment_dist2(double ax, double az, double bx, double bz, double px, double pz)
+{
+    double wx = bx - ax, wz = bz - az, ux = px - ax, uz = pz - az;
+    double ww = wx * wx + wz * wz, uw = ux * wx + uz * wz;
+    if (uw <= 0 || ww == 0)
+        return ux * ux + uz * uz;
+    if (uw >= ww)
+        return (px - bx) * (px - bx) + (pz - bz) * (pz - bz);
+    double c = ux * wz - uz * wx;
+    return c * c / ww;
+}
+
+/* The segments bs_profile_level_in_disk_near looks at on each side before
+ * it gives up (the general path is exact too): a bound on its work. */
+#define LEVEL_SCAN_MAX 256
+
+/* The ground of segments i from k on, stepping by dir (+1 right, -1 left,
+ * segment i from vertex i to i + dir), while they reach into the disk's
+ * x-range: 0 at the first that is not level at z0 and comes within r2 of
+ * the centre, or past LEVEL_SCAN_MAX of them. The flat extension past the end vertex needs no test: it
+ * starts at that vertex, whose distance the last segment's covers (or it
+ * is the level z0 itself). */
+static int level_side(const bs_profile *p, long k, int dir, double xc, double zc, double r,
+                      double r2, double z0)
+{
+    const double *X = p->x, *Z = p->z;
+    const long n = (long)p->n;
+    for (long i = k; i + dir >= 0 && i + dir < n; i += dir) {
+        if (dir > 0 ? !(X[i] < xc + r) : !(X[i] > xc - r))
+            return 1;
+        if ((i - k) * dir >= LEVEL_SCAN_MAX)
+            return 0;
+        if (Z[i] == z0 && Z[i + dir] == z0)
+            continue;
+        if (!(segment_dist2(X[i], Z[i], X[i + dir], Z[i + dir], xc, zc) > r2))
+            return 0;
+    }
+    return 1;
+}
+
+int bs_profile_level_in_disk_near(const bs_profile *p, double xc, double zc, double r,
+                                  double *zg, size_t *hint)
+{
+    const double *X = p->x, *Z = p->z;
+    const long n = (long)p->n;
+    double z0;
+    long kl, kr; /* the first vertices left and right of the level stretch under xc */
+    if (xc < X[0]) {
+        z0 = Z[0];
+        kl = -1;
+        kr = 0;
+    } else if (xc > X[n - 1]) {
+        z0 = Z[n - 1];
+        kl = n - 1;
+        kr = n;
+    } else {
+        long k = (long)bs_profile_locate_near(p, xc, hint);
+        if (k + 1 >= n || Z[k] != Z[k + 1] || X[k] == xc)
+            return 0; /* not inside a level segment: the general path decides */
+        z0 = Z[k];
+        kl = k;
+        kr = k + 1;
+    }
+    if (!(zc > z0) || !(r > 0))
+        return 0;
+    /* a margin far above the rounding of the distances: closer than that
+     * counts as inside */
+    const double r2 = r * r * (1 + 1e-9);
+    if (kr < n && !level_side(p, kr, 1, xc, zc, r, r2, z0))
+        return 0;
+    if (kl >= 0 && !level_side(p, kl, -1, xc, zc, r, r2, z0))
+        return 0;
+    *zg = z0;
+    return 1;
+}
+
 size_t bs_profile_segments(const bs_profile *p, double xl, double xr, bs_segment_fn fn, void *user)
 {
     const double *X = p->x, *Z = p->z;

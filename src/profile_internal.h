@@ -47,6 +47,15 @@ double bs_profile_height_max_near(const bs_profile *p, double x0, double x1, siz
 int bs_profile_flat_under_near(const bs_profile *p, double xl, double xr, double *zg,
                                size_t *hint);
 
+/* 1 and *zg if the ground inside the disk of radius r about (xc, zc) is
+ * the one level line z = *zg under the centre (the centre above it, inside
+ * a level segment or beyond an end, every other part of the ground farther
+ * than r, with a margin of 5e-10 r); else 0 (also when in doubt, and past
+ * 256 segments on either side of the centre's). hint as
+ * for bs_profile_locate_near. */
+int bs_profile_level_in_disk_near(const bs_profile *p, double xc, double zc, double r,
+                                  double *zg, size_t *hint);
+
 /* 1 and *zg if [xl, xr] lies on one horizontal stretch (a level segment or
  * beyond an end) at height *zg; else 0. */
 int bs_profile_flat_under(const bs_profile *p, double xl, double xr, double *zg);

@@ -210,7 +210,7 @@ struct bs_tire {
     /* The profile searches of the last solve (bs_profile_locate_near), and
      * the profile they were on. */
     const bs_profile *hint_p;
-    size_t hint[5];
+    size_t hint[6];
     /* The ray brackets of fan_segment's last calls (ray_bracket_near): the
      * disk entry u, and v on level ground left and right of the hub. */
     int bhint[3];
@@ -1658,10 +1658,18 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     double zflat;
     if (t->hint_p != p) {
         t->hint_p = p;
-        for (int k = 0; k < 5; k++)
+        for (int k = 0; k < 6; k++)
             t->hint[k] = SIZE_MAX;
     }
-    const int flat = bs_profile_flat_under_near(p, xh - rf, xh + rf, &zflat, &t->hint[0]);
+    int flat = bs_profile_flat_under_near(p, xh - rf, xh + rf, &zflat, &t->hint[0]);
+    /* Only the ground inside the disk |.| <= rf about the hub acts on the
+     * tyre: a node's ray is a candidate only where it meets the ground
+     * inside the free radius, and the rim is smaller. When that ground is
+     * the level line under the hub (the bump within the window but not yet
+     * within reach, on the road before or after it), the tyre is on flat
+     * road and the closed form is its exact solution. */
+    if (!flat)
+        flat = bs_profile_level_in_disk_near(p, xh, zh, rf, &zflat, &t->hint[5]);
     double zmax = flat ? zflat : bs_profile_height_max_near(p, xh - rf, xh + rf, &t->hint[1],
                                                             &t->hint[2]);
     /* level ground under the whole tyre: the height under the hub is zflat;

@@ -634,6 +634,117 @@ static void test_flat_under(void **state)
     bs_profile_free(p);
 }
 
+/* Squared distance from (px, pz) to the segment a-b, written out. */
+static double brute_seg_dist2(double ax, double az, double bx, double bz, double px, double pz)
+{
+    double wx = bx - ax, wz = bz - az, ww = wx * wx + wz * wz;
+    double s = ww > 0 ? ((px - ax) * wx + (pz - az) * wz) / ww : 0.0;
+    s = s < 0 ? 0 : (s > 1 ? 1 : s);
+    double dx = ax + s * wx - px, dz = az + s * wz - pz;
+    return dx * dx + dz * dz;
+}
+
+/* bs_profile_level_in_disk_near against its definition written out: the
+ * centre inside a level segment or beyond an end, above that level z0, and
+ * every segment not level at z0 (the flat extensions included) farther than
+ * r. Near the margin (within 1e-6 of r) either answer is right; elsewhere
+ * they must agree, and a yes must always be true. Random plateaus joined by
+ * slopes and faces (as test_flat_under), random centres and radii. */
+static void test_level_in_disk(void **state)
+{
+    (void)state;
+    enum { N = 600 };
+    static double x[N], z[N];
+    rng_seed(777);
+    size_t n = 0;
+    double xc = 0.0;
+    while (n < N) {
+        size_t run = 1 + (size_t)rng_uniform(0, 40);
+        double h = rng_uniform(0, 1) < 0.5 ? 0.0 : rng_uniform(-0.05, 0.1);
+        for (size_t k = 0; k < run && n < N; k++) {
+            x[n] = xc;
+            z[n++] = h;
+            xc += 0.005;
+        }
+        if (rng_uniform(0, 1) < 0.3)
+            xc -= 0.005; /* a face */
+    }
+    bs_error err;
+    bs_profile *p = bs_profile_create_polyline(x, z, N, &err);
+    assert_non_null(p);
+    size_t hint = SIZE_MAX;
+    int yes = 0, no = 0;
+    for (int i = 0; i < 40000; i++) {
+        double cx = rng_uniform(-0.3, xc + 0.3), r = rng_uniform(0.01, 0.3);
+        /* the centre above the level under it by 0..1.2 r */
+        double zu = bs_profile_height(p, cx), cz = zu + rng_uniform(0, 1.2) * r;
+        double zg = NAN;
+        int got = bs_profile_level_in_disk_near(p, cx, cz, r, &zg, &hint);
+        /* the definition */
+        int want = 1;
+        double z0 = NAN;
+        if (cx < x[0]) {
+            z0 = z[0];
+        } else if (cx > x[N - 1]) {
+            z0 = z[N - 1];
+        } else {
+            size_t k = 0;
+            while (k + 1 < N && x[k + 1] <= cx)
+                k++;
+            if (k + 1 < N && z[k] == z[k + 1] && x[k] != cx)
+                z0 = z[k];
+            else
+                want = 0;
+        }
+        double d2 = INFINITY;
+        if (want && !(cz > z0))
+            want = 0;
+        if (want) {
+            for (size_t k = 0; k + 1 < N; k++)
+                if (!(z[k] == z0 && z[k + 1] == z0)) {
+                    double d = brute_seg_dist2(x[k], z[k], x[k + 1], z[k + 1], cx, cz);
+                    d2 = d < d2 ? d : d2;
+                }
+            if (z[0] != z0) { /* the extensions as long segments */
+                double d = brute_seg_dist2(x[0] - 10, z[0], x[0], z[0], cx, cz);
+                d2 = d < d2 ? d : d2;
+            }
+            if (z[N - 1] != z0) {
+                double d = brute_seg_dist2(x[N - 1], z[N - 1], x[N - 1] + 10, z[N - 1], cx, cz);
+                d2 = d < d2 ? d : d2;
+            }
+            want = d2 > r * r;
+        }
+        if (got && (!want || zg != z0))
+            fail_msg("level_in_disk(%.17g, %.17g, r %.17g) = 1 (%g); the nearest other ground is "
+                     "at %.17g", cx, cz, r, zg, sqrt(d2));
+        int margin = isfinite(d2) && fabs(sqrt(d2) - r) < 1e-6 * r;
+        if (!got && want && !margin)
+            fail_msg("level_in_disk(%.17g, %.17g, r %.17g) = 0; the nearest other ground is at "
+                     "%.17g", cx, cz, r, sqrt(d2));
+        if (got)
+            yes++;
+        else
+            no++;
+    }
+    assert_true(yes > 4000 && no > 4000); /* both kinds were tried */
+    /* the paper's bump: the tyre 0.2 m before it sees only the road; with
+     * the bump's corner (0, 0) within 0.3 m it does not */
+    bs_profile_def d = bs_profile_def_default();
+    bs_profile *b = bs_profile_create(&d, &err);
+    assert_non_null(b);
+    double zg = NAN;
+    hint = SIZE_MAX;
+    assert_true(bs_profile_level_in_disk_near(b, -0.2, 0.285, 0.3, &zg, &hint) && zg == 0.0);
+    assert_false(bs_profile_level_in_disk_near(b, -0.09, 0.285, 0.3, &zg, &hint));
+    assert_false(bs_profile_level_in_disk_near(b, 0.45, 0.36, 0.3, &zg, &hint)); /* on top */
+    assert_true(bs_profile_level_in_disk_near(b, 1.2, 0.285, 0.3, &zg, &hint) && zg == 0.0);
+    assert_false(bs_profile_level_in_disk_near(b, 0.99, 0.285, 0.3, &zg, &hint));
+    assert_false(bs_profile_level_in_disk_near(b, -0.2, -0.01, 0.3, &zg, &hint)); /* below */
+    bs_profile_free(b);
+    bs_profile_free(p);
+}
+
 /* bs_profile_locate_near gives bs_profile_locate's answer from any hint
  * (none, stale, out of range, near or far), on a profile with vertical
  * faces (repeated x), at vertices and between them, and leaves that answer
@@ -1088,6 +1199,7 @@ int main(void)
         cmocka_unit_test(test_height),
         cmocka_unit_test(test_height_max_random),
         cmocka_unit_test(test_flat_under),
+        cmocka_unit_test(test_level_in_disk),
         cmocka_unit_test(test_locate_near),
         cmocka_unit_test(test_ray_random),
         cmocka_unit_test(test_ray_tyre_fan),

@@ -53,6 +53,60 @@ static bs_profile *poly(const double *x, const double *z, size_t n)
     return p;
 }
 
+/* The level road before and after the paper's bump, the bump within the
+ * tyre's window but not yet within its free radius: the solve takes the
+ * flat path, and it gives what the general path gives on the same road
+ * (the level stretches drawn as 1 mm segments, too many for the
+ * level-in-the-disk check, so the rays and the complementarity solve
+ * run), to rounding; where the bump is within reach, both are general. */
+static void test_level_in_reach(void **state)
+{
+    (void)state;
+    bs_profile *a = paper_bump();
+    const double *bx = bs_profile_x(a), *bz = bs_profile_z(a);
+    const size_t nb = bs_profile_vertex_count(a);
+    enum { NL = 1000 };
+    size_t n = 2 * NL + nb;
+    double *x = malloc(n * sizeof *x), *z = malloc(n * sizeof *z);
+    assert_non_null(x);
+    assert_non_null(z);
+    for (size_t k = 0; k < NL; k++) { /* 1 m of level road each side */
+        x[k] = bx[0] - 1.0 + 0.001 * (double)k;
+        z[k] = bz[0];
+        x[NL + nb + k] = bx[nb - 1] + 0.001 * (double)(k + 1);
+        z[NL + nb + k] = bz[nb - 1];
+    }
+    memcpy(x + NL, bx, nb * sizeof *x);
+    memcpy(z + NL, bz, nb * sizeof *z);
+    bs_profile *b = poly(x, z, n);
+    bs_tire *ta = make_tire(360, -1, -1), *tb = make_tire(360, -1, -1);
+    int flat = 0, general = 0;
+    for (double xh = -0.5; xh < 1.4; xh += 0.0071) {
+        const double zh = 0.29 - 0.01 * cos(7 * xh);
+        bs_tire_result ra, rb;
+        assert_int_equal(bs_tire_solve(ta, a, xh, zh, &ra, NULL), BS_OK);
+        assert_int_equal(bs_tire_solve(tb, b, xh, zh, &rb, NULL), BS_OK);
+        int in_window = xh + 0.3135 > bx[0] && xh - 0.3135 < bx[nb - 1];
+        if (!in_window)
+            continue;
+        assert_int_equal(rb.flat, 0);
+        flat += ra.flat;
+        general += !ra.flat;
+        assert_true(fabs(ra.fz - rb.fz) <= 1e-9 * (1 + fabs(rb.fz)));
+        assert_true(fabs(ra.fx - rb.fx) <= 1e-9 * (1 + fabs(rb.fz)));
+        assert_int_equal(ra.contact_nodes, rb.contact_nodes);
+        assert_true(fabs(ra.deflection - rb.deflection) < 1e-12);
+    }
+    /* both paths ran: 0.21 m of the 1.53 m within reach of the window each side */
+    assert_true(flat > 40 && general > 100);
+    bs_tire_free(ta);
+    bs_tire_free(tb);
+    bs_profile_free(a);
+    bs_profile_free(b);
+    free(x);
+    free(z);
+}
+
 /* The pure radial tyre (K2 = 0) on flat road approaches the closed form of
  * design §7 as N grows. Errors measured with this code: 2.7e-4 (N = 360),
  * 1.0e-5 (1440), 9e-8 (5760); the bounds below leave a factor ~2. */
@@ -92,14 +146,16 @@ static void test_flat_profile(void **state)
 {
     (void)state;
     bs_tire *t = make_tire(360, -1, -1);
-    /* level road as many short segments: the general path (rays) runs */
-    /* (more vertices under the tyre than the flat check scans) */
-    double x[701], z[701];
-    for (int k = 0; k <= 700; k++) {
-        x[k] = -3.0 + 0.01 * k;
+    /* level road as many short segments: the general path (rays) runs
+     * (more vertices under the tyre than the flat check scans, and more
+     * within the free radius than the level-in-the-disk check scans) */
+    enum { NV = 6601 };
+    static double x[NV], z[NV];
+    for (int k = 0; k < NV; k++) {
+        x[k] = -3.0 + 0.001 * k;
         z[k] = 0.0;
     }
-    bs_profile *p = poly(x, z, 701);
+    bs_profile *p = poly(x, z, NV);
     /* level road as one segment: the closed-form path runs */
     bs_profile *p2 = poly(x, z, 2);
     for (double defl = 0.0; defl < 0.06; defl += 0.0037) {
@@ -330,7 +386,10 @@ static void test_warm_equals_cold(void **state)
                 }
             }
         }
-        assert_true(solves > (q == 0 ? 3000 : 700));
+        /* the general path ran often (2 665 and 681 solves here; the level
+         * road before and after each profile within the tyre's window but
+         * out of its reach takes the flat path) */
+        assert_true(solves > (q == 0 ? 2400 : 550));
         /* the warm start was exercised, also where the contact set changes */
         assert_true(warm > solves / 2);
         assert_true(rounds > 100);
@@ -668,6 +727,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_radial_closed_form),
         cmocka_unit_test(test_flat_profile),
+        cmocka_unit_test(test_level_in_reach),
         cmocka_unit_test(test_bump_symmetry),
         cmocka_unit_test(test_complementarity),
         cmocka_unit_test(test_warm_cold),
