@@ -197,6 +197,7 @@ struct bs_half_sim {
     const bs_profile *prof;
     bs_tire_model *tm[2];
     bs_suspension *sus[2];
+    bs_suspension_quick susq[2]; /* sus[i]'s common case, evaluated inline */
     double s_axle[2];    /* m, axle positions ahead of the CG: a, -b */
     double rf[2];        /* m, free radii */
     bs_half_static stat;
@@ -294,7 +295,7 @@ static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_
         compression(s, i, y, &c, &cd);
         s->comp[i] = c;
         double fd;
-        s->fs[i] = bs_suspension_force_parts(s->sus[i], c, cd, &fd);
+        s->fs[i] = bs_suspension_quick_parts(&s->susq[i], c, cd, &fd);
         if (at && at->step[i].interpolate) {
             bs_sample_step_tire(&at->step[i], at->t, y[BS_HS_ZF + 2 * i],
                                 wheel_fz(s, i, s->fs[i], at->yd), &s->tr[i]);
@@ -632,6 +633,7 @@ bs_half_sim *bs_half_sim_create(const bs_half_def *def, const bs_profile *profil
             bs_half_sim_free(s);
             return NULL;
         }
+        bs_suspension_quick_init(&s->susq[i], s->sus[i]);
         s->tm[i] = bs_tire_model_create((bs_tire_model_kind)d->tire_model[i], &d->tire[i],
                                         d->point_stiffness[i], s->stat.tire_load[i], err);
         if (!s->tm[i] ||
@@ -1019,7 +1021,8 @@ bs_status bs_half_sim_run(bs_half_sim *s, double speed_ms, bs_channels *series,
                 bs_hermite_mid((size_t)s->se, t - t0, yp, fp, y, f, ym, ym + s->se);
             double c, cd;
             compression(s, i, ym, &c, &cd);
-            double fzm = wheel_fz(s, i, bs_suspension_force(s->sus[i], c, cd), ym + s->se);
+            double fd, fsm = bs_suspension_quick_parts(&s->susq[i], c, cd, &fd);
+            double fzm = wheel_fz(s, i, fsm, ym + s->se);
             bs_sample_step_check(st, s->kt[i], ym[BS_HS_ZF + 2 * i], fzm,
                                  BS_SAMPLE_FZ_TOL * s->tire_load[i]);
         }

@@ -501,6 +501,20 @@ double bs_suspension_force_parts(const bs_suspension *s, double c, double cdot, 
     return s->d.spring_stiffness * c + fd + stops_force(s, c);
 }
 
+void bs_suspension_quick_init(bs_suspension_quick *q, const bs_suspension *s)
+{
+    const bs_axle_def *d = &s->d;
+    q->s = s;
+    q->bilinear = !s->has_damper_table;
+    q->spring_stiffness = d->spring_stiffness;
+    q->damping = d->damping;
+    q->rebound_damping = s->rebound_damping;
+    /* stops_force's tests, c > travel_compression > 0 and
+     * c < -travel_extension < 0, are both false inside [c_min, c_max] */
+    q->c_max = d->travel_compression > 0 ? d->travel_compression : INFINITY;
+    q->c_min = d->travel_extension > 0 ? -d->travel_extension : -INFINITY;
+}
+
 double bs_suspension_elastic_energy(const bs_suspension *s, double c)
 {
     const bs_axle_def *d = &s->d;

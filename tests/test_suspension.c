@@ -511,6 +511,55 @@ static void test_damper_passivity(void **state)
     bs_suspension_free(s);
 }
 
+/* bs_suspension_quick_parts gives bs_suspension_force_parts's values bit
+ * for bit (the half car's series must not change with it): on a grid of
+ * compressions through both stops and their limits exactly, rates of both
+ * signs, and the signed zeros (-0 spring plus -0 damper is +0 only after the
+ * stops' + 0). */
+static void check_quick(const bs_suspension *s)
+{
+    bs_suspension_quick q;
+    bs_suspension_quick_init(&q, s);
+    assert_ptr_equal(q.s, s);
+    const double cs[] = {-0.3, -0.1, -0.0800001, -0.08, -0.05, -1e-300, -0.0, 0.0, 1e-300, 0.01,
+                         0.06, 0.0600001, 0.07, 0.2, INFINITY, -INFINITY};
+    const double vs[] = {-3, -0.4, -1e-300, -0.0, 0.0, 1e-300, 0.2, 2.5};
+    for (size_t i = 0; i < sizeof cs / sizeof cs[0]; i++)
+        for (size_t j = 0; j < sizeof vs / sizeof vs[0]; j++) {
+            double fd0 = NAN, fd1 = NAN;
+            double f0 = bs_suspension_force_parts(s, cs[i], vs[j], &fd0);
+            double f1 = bs_suspension_quick_parts(&q, cs[i], vs[j], &fd1);
+            if (memcmp(&f0, &f1, sizeof f0) != 0 || memcmp(&fd0, &fd1, sizeof fd0) != 0)
+                fail_msg("c = %g, cdot = %g: quick %.17g (damper %.17g), full %.17g (%.17g)",
+                         cs[i], vs[j], f1, fd1, f0, fd0);
+        }
+}
+
+static void test_quick_parts(void **state)
+{
+    (void)state;
+    bs_axle_def d = bs_axle_def_default();
+    bs_suspension *s = bs_suspension_create(&d, "front", NULL);
+    check_quick(s); /* linear, no stops */
+    bs_suspension_free(s);
+    d.damping_rebound = 2500;
+    d.travel_compression = 0.06;
+    d.travel_extension = 0.08;
+    d.bump_stop_exponent = 2;
+    s = bs_suspension_create(&d, "front", NULL);
+    check_quick(s); /* bilinear, both stops */
+    bs_suspension_free(s);
+    bs_error err;
+    s = make(d, DAMPER_CSV, NULL, &err, NULL, 0);
+    assert_non_null(s);
+    check_quick(s); /* a damper table: the full evaluation */
+    bs_suspension_free(s);
+    s = make(d, NULL, "deflection_m,force_n\n0,0\n0.01,300\n0.02,1500\n", &err, NULL, 0);
+    assert_non_null(s);
+    check_quick(s); /* a bump-stop table */
+    bs_suspension_free(s);
+}
+
 /* The shipped example tables load, are passive, and look like a passenger
  * car's (rebound stronger than compression; the stop progressive). */
 static void test_shipped_tables(void **state)
@@ -723,6 +772,7 @@ int main(void)
         cmocka_unit_test(test_table_energy_quadrature),
         cmocka_unit_test(test_energy_derivative),
         cmocka_unit_test(test_damper_passivity),
+        cmocka_unit_test(test_quick_parts),
         cmocka_unit_test(test_shipped_tables),
         cmocka_unit_test(test_file_errors),
         cmocka_unit_test(test_file_long_line),
