@@ -199,6 +199,8 @@ struct bs_half_sim {
     bs_suspension *sus[2];
     bs_suspension_quick susq[2]; /* sus[i]'s common case, evaluated inline */
     double s_axle[2];    /* m, axle positions ahead of the CG: a, -b */
+    double x_axle[2];    /* m, axle positions behind the front axle: 0, L */
+    double ntires[2];    /* the axles' tyre counts, as doubles (converted once) */
     double rf[2];        /* m, free radii */
     bs_half_static stat;
     double weight_axle[2]; /* N, static force of the ground on each axle (all its tyres) */
@@ -244,7 +246,7 @@ int bs_half_sim_state_count(const bs_half_sim *s) { return s->nstate; }
 /* Solves tyre i at state y (into s->tr[i]). */
 static int solve_tire(bs_half_sim *s, int i, const double y[])
 {
-    double xh = y[BS_HS_X] - i * s->def.wheelbase;
+    double xh = y[BS_HS_X] - s->x_axle[i];
     double zh = s->stat.hub_height[i] + y[BS_HS_ZF + 2 * i];
     bs_status st = bs_tire_model_force(s->tm[i], s->prof, xh, zh, &s->tr[i], &s->err);
     if (st != BS_OK) {
@@ -270,7 +272,7 @@ static void compression(const bs_half_sim *s, int i, const double y[], double *c
 static double wheel_fz(const bs_half_sim *s, int i, double fs, const double yd[])
 {
     const bs_axle_def *ax = &s->def.axle[i];
-    return (ax->wheel_mass * yd[BS_HS_VF + 2 * i] + s->weight_axle[i] + fs) / ax->tires;
+    return (ax->wheel_mass * yd[BS_HS_VF + 2 * i] + s->weight_axle[i] + fs) / s->ntires[i];
 }
 
 /* An output sample inside a step: its time, the interpolated state's
@@ -290,7 +292,7 @@ static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_
     const bs_half_def *d = &s->def;
     double fx = 0, fz[2], power = 0, dissip = 0;
     for (int i = 0; i < 2; i++) {
-        int nt = d->axle[i].tires;
+        double nt = s->ntires[i];
         double c, cd;
         compression(s, i, y, &c, &cd);
         s->comp[i] = c;
@@ -374,15 +376,30 @@ static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_
     f[s->se + 2] = s->fdrive * y[BS_HS_VX];
 }
 
+/* 1 if y[0 .. n-1] are all finite. y - y is 0 for a finite y and NaN
+ * otherwise, and a sum of such terms is 0 exactly when every term is, in
+ * any order: four sums side by side (two SSE2 pairs) rather than one chain
+ * of n additions, at every evaluation. */
+static int state_finite(const double y[], int n)
+{
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+        a0 += y[k] - y[k];
+        a1 += y[k + 1] - y[k + 1];
+        a2 += y[k + 2] - y[k + 2];
+        a3 += y[k + 3] - y[k + 3];
+    }
+    for (; k < n; k++)
+        a0 += y[k] - y[k];
+    return (a0 + a1) + (a2 + a3) == 0.0;
+}
+
 /* Accelerations at state y; both tyres are solved there. */
 static int eval(bs_half_sim *s, const double y[], double f[])
 {
     s->rhs_evals++;
-    /* y - y is 0 for a finite y and NaN otherwise: one test for the state */
-    double nf = 0.0;
-    for (int k = 0; k < s->nstate; k++)
-        nf += y[k] - y[k];
-    if (nf != 0.0) {
+    if (!state_finite(y, s->nstate)) {
         s->st = bs_error_set(&s->err, BS_ENUMERIC, "the state became non-finite (NaN or infinity)");
         return GSL_EBADFUNC;
     }
@@ -583,6 +600,10 @@ bs_half_sim *bs_half_sim_create(const bs_half_def *def, const bs_profile *profil
     double a = d->cg_to_front, b = d->wheelbase - d->cg_to_front, h = d->cg_height;
     s->s_axle[0] = a;
     s->s_axle[1] = -b;
+    for (int i = 0; i < 2; i++) {
+        s->x_axle[i] = i * d->wheelbase;
+        s->ntires[i] = d->axle[i].tires;
+    }
     s->inertia = d->pitch_inertia > 0 ? d->pitch_inertia : d->body_mass * a * b;
     for (int k = 0; k < d->nseats; k++)
         if (build_seat(s, k, err) != BS_OK) {
@@ -843,7 +864,7 @@ static int sample(sampler *sp, double t, const double y[])
         const bs_tire_result *tr = &s->tr[i];
         bs_axle_summary *ax = &m->axle[i];
         double azw = f[BS_HS_VF + 2 * i], comp = s->comp[i];
-        double xh = y[BS_HS_X] - i * d->wheelbase;
+        double xh = y[BS_HS_X] - s->x_axle[i];
         upd_max(&ax->tire_fz_max_n, tr->fz, first);
         upd_min(&ax->tire_fz_min_n, tr->fz, first);
         upd_max(&ax->tire_fx_max_n, tr->fx, first);
