@@ -286,8 +286,11 @@ typedef struct sample_at {
 /* Accelerations at state y (f = dy/dt) with the tyre results s->tr. At an
  * output sample (at not NULL) a tyre whose step interpolates gets its
  * result here, F_z from the wheel's own equation (bs_sample_step), and the
- * energy integrals' rates are left out (a sample does not need them). */
-static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_at *at)
+ * energy integrals' rates are left out (a sample does not need them).
+ * Inlined into its two callers, each gets its own copy: eval's with the
+ * tests of at folded away and no call (issue 13: 1.3 % of a crossing). */
+static inline __attribute__((always_inline)) void dynamics(bs_half_sim *s, const double y[],
+                                                           double f[], const sample_at *at)
 {
     const bs_half_def *d = &s->def;
     double fx = 0, fz[2], power = 0, dissip = 0;
