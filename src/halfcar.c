@@ -189,6 +189,16 @@ typedef struct seat_mass {
     int seat;       /* its seat */
     int node;       /* 1: a massless interface node (its state: a position only) */
     int child;      /* a node: the one mass resting on it */
+    /* the same found once for dynamics (link_seat_masses), which runs the
+     * masses at every evaluation */
+    double x;         /* m, a root: its seat's x */
+    int iy;           /* its position's state index (its velocity's: iy + 1) */
+    int iy_parent;    /* the parent's position's state index; -1: the floor */
+    int iv_parent;    /* the parent's velocity's state index if the parent is a mass; else -1 */
+    double m_parent;  /* kg, that parent's mass */
+    int iy_child;     /* a node: its child's position's state index */
+    double k_child, c_child; /* a node: N/m, N s/m of its child's link */
+    double c_sum;     /* a node: N s/m, c + c_child */
 } seat_mass;
 
 struct bs_half_sim {
@@ -319,39 +329,38 @@ static inline __attribute__((always_inline)) void dynamics(bs_half_sim *s, const
      * link) has the velocity at which its two links carry the same force */
     double vel[MAX_SEAT_MASSES];
     for (int j = 0; j < s->nm; j++) {
-        int ij = seat_mass_index(s, j);
-        vel[j] = y[ij + 1];
-        f[ij + 1] = 0.0;
-    }
-    for (int j = 0; j < s->nm; j++) {
         const seat_mass *m = &s->sm[j];
-        int ij = seat_mass_index(s, j);
+        int ij = m->iy;
         double up, vp;
-        if (m->parent < 0) {
-            double xs = d->seat[m->seat].x;
-            up = y[BS_HS_Z] + xs * y[BS_HS_TH];
-            vp = y[BS_HS_VZ] + xs * y[BS_HS_W];
+        if (m->iy_parent < 0) {
+            up = y[BS_HS_Z] + m->x * y[BS_HS_TH];
+            vp = y[BS_HS_VZ] + m->x * y[BS_HS_W];
         } else {
-            up = y[seat_mass_index(s, m->parent)];
-            vp = vel[m->parent];
+            up = y[m->iy_parent];
+            vp = vel[m->parent]; /* parent < j: already set */
         }
+        double spring = m->k * (up - y[ij]);
+        double v = y[ij + 1];
         if (m->node) {
-            const seat_mass *ch = &s->sm[m->child];
-            int ic = seat_mass_index(s, m->child);
-            vel[j] = (m->k * (up - y[ij]) + m->c * vp - ch->k * (y[ij] - y[ic]) + ch->c * y[ic + 1]) /
-                     (m->c + ch->c);
+            int ic = m->iy_child;
+            v = (spring + m->c * vp - m->k_child * (y[ij] - y[ic]) + m->c_child * y[ic + 1]) /
+                m->c_sum;
         }
-        double rate = vp - vel[j];
-        double force = m->k * (up - y[ij]) + m->c * rate; /* up on the mass (or node) */
-        dissip += m->c * rate * rate;
-        f[ij] = vel[j];
+        vel[j] = v;
+        double rate = vp - v;
+        double force = spring + m->c * rate; /* up on the mass (or node) */
+        if (!at)
+            dissip += m->c * rate * rate;
+        f[ij] = v;
+        /* the masses resting on it come later and take their forces off */
+        f[ij + 1] = 0.0;
         if (!m->node)
             f[ij + 1] += force / m->m;
-        if (m->parent < 0) {
+        if (m->iy_parent < 0) {
             fbody -= force;
-            qth -= d->seat[m->seat].x * force;
-        } else if (!s->sm[m->parent].node) {
-            f[seat_mass_index(s, m->parent) + 1] -= force / s->sm[m->parent].m;
+            qth -= m->x * force;
+        } else if (m->iv_parent >= 0) {
+            f[m->iv_parent] -= force / m->m_parent;
         }
     }
     double ax, ath;
@@ -545,6 +554,31 @@ static bs_status build_seat(bs_half_sim *s, int k, bs_error *err)
     return BS_OK;
 }
 
+/* Fills the seat masses' state indices and their neighbours' links, which
+ * dynamics would otherwise look up at every evaluation. */
+static void link_seat_masses(bs_half_sim *s)
+{
+    for (int j = 0; j < s->nm; j++) {
+        seat_mass *m = &s->sm[j];
+        m->x = s->def.seat[m->seat].x;
+        m->iy = seat_mass_index(s, j);
+        m->iy_parent = m->parent < 0 ? -1 : seat_mass_index(s, m->parent);
+        m->iv_parent = -1;
+        m->m_parent = 0.0;
+        if (m->parent >= 0 && !s->sm[m->parent].node) {
+            m->iv_parent = seat_mass_index(s, m->parent) + 1;
+            m->m_parent = s->sm[m->parent].m;
+        }
+        if (m->node) {
+            const seat_mass *ch = &s->sm[m->child];
+            m->iy_child = seat_mass_index(s, m->child);
+            m->k_child = ch->k;
+            m->c_child = ch->c;
+            m->c_sum = m->c + ch->c;
+        }
+    }
+}
+
 /* The fastest mode of the vehicle for bs_run_check_stiffness: each wheel on
  * its spring and tyres, the body on both springs, each seat mass on its
  * links, and the relaxation rate of a seat-pan node. what names it. */
@@ -613,6 +647,7 @@ bs_half_sim *bs_half_sim_create(const bs_half_def *def, const bs_profile *profil
             bs_half_sim_free(s);
             return NULL;
         }
+    link_seat_masses(s);
     /* static equilibrium */
     double g = d->gravity, mseat = 0, moment = 0;
     for (int k = 0; k < d->nseats; k++) {
