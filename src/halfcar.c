@@ -402,8 +402,13 @@ static int state_finite(const double y[], int n)
         a2 += y[k + 2] - y[k + 2];
         a3 += y[k + 3] - y[k + 3];
     }
-    for (; k < n; k++)
+    if (k + 2 <= n) {
         a0 += y[k] - y[k];
+        a1 += y[k + 1] - y[k + 1];
+        k += 2;
+    }
+    if (k < n)
+        a2 += y[k] - y[k];
     return (a0 + a1) + (a2 + a3) == 0.0;
 }
 

@@ -505,7 +505,6 @@ void bs_suspension_quick_init(bs_suspension_quick *q, const bs_suspension *s)
 {
     const bs_axle_def *d = &s->d;
     q->s = s;
-    q->bilinear = !s->has_damper_table;
     q->spring_stiffness = d->spring_stiffness;
     q->damping = d->damping;
     q->rebound_damping = s->rebound_damping;
@@ -513,6 +512,10 @@ void bs_suspension_quick_init(bs_suspension_quick *q, const bs_suspension *s)
      * c < -travel_extension < 0, are both false inside [c_min, c_max] */
     q->c_max = d->travel_compression > 0 ? d->travel_compression : INFINITY;
     q->c_min = d->travel_extension > 0 ? -d->travel_extension : -INFINITY;
+    if (s->has_damper_table) { /* no c is inside: every call is a full one */
+        q->c_min = INFINITY;
+        q->c_max = -INFINITY;
+    }
 }
 
 double bs_suspension_elastic_energy(const bs_suspension *s, double c)

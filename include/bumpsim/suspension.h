@@ -87,11 +87,13 @@ double bs_suspension_force_parts(const bs_suspension *s, double c, double cdot, 
  * and the call and its two tests of the stops cost more than the force). */
 typedef struct bs_suspension_quick {
     const bs_suspension *s;   /* the suspension, for the other cases */
-    int bilinear;             /* 1: no damper table */
     double spring_stiffness;  /* N/m */
     double damping;           /* N s/m, in compression (cdot >= 0) */
     double rebound_damping;   /* N s/m, in rebound (cdot < 0) */
-    double c_min, c_max;      /* m, no stop is engaged for c_min <= c <= c_max (-inf, +inf: no stop) */
+    /* m, the compressions evaluated inline: no stop is engaged for c_min <=
+     * c <= c_max (-inf, +inf without stops); an empty range (+inf, -inf)
+     * with a damper table, which is always evaluated by q->s */
+    double c_min, c_max;
 } bs_suspension_quick;
 
 /* Fills q from s (q->s = s; s must outlive q). */
@@ -100,7 +102,7 @@ void bs_suspension_quick_init(bs_suspension_quick *q, const bs_suspension *s);
 static inline double bs_suspension_quick_parts(const bs_suspension_quick *q, double c, double cdot,
                                                double *damper)
 {
-    if (q->bilinear && c >= q->c_min && c <= q->c_max) {
+    if (c >= q->c_min && c <= q->c_max) {
         double fd = cdot >= 0 ? q->damping * cdot : q->rebound_damping * cdot;
         *damper = fd;
         /* + 0.0 is the stops' force, as bs_suspension_force_parts adds it:
