@@ -189,6 +189,16 @@ typedef struct seat_mass {
     int seat;       /* its seat */
     int node;       /* 1: a massless interface node (its state: a position only) */
     int child;      /* a node: the one mass resting on it */
+    /* the same found once for dynamics (link_seat_masses), which runs the
+     * masses at every evaluation */
+    double x;         /* m, a root: its seat's x */
+    int iy;           /* its position's state index (its velocity's: iy + 1) */
+    int iy_parent;    /* the parent's position's state index; -1: the floor */
+    int iv_parent;    /* the parent's velocity's state index if the parent is a mass; else -1 */
+    double m_parent;  /* kg, that parent's mass */
+    int iy_child;     /* a node: its child's position's state index */
+    double k_child, c_child; /* a node: N/m, N s/m of its child's link */
+    double c_sum;     /* a node: N s/m, c + c_child */
 } seat_mass;
 
 struct bs_half_sim {
@@ -197,7 +207,10 @@ struct bs_half_sim {
     const bs_profile *prof;
     bs_tire_model *tm[2];
     bs_suspension *sus[2];
+    bs_suspension_quick susq[2]; /* sus[i]'s common case, evaluated inline */
     double s_axle[2];    /* m, axle positions ahead of the CG: a, -b */
+    double x_axle[2];    /* m, axle positions behind the front axle: 0, L */
+    double ntires[2];    /* the axles' tyre counts, as doubles (converted once) */
     double rf[2];        /* m, free radii */
     bs_half_static stat;
     double weight_axle[2]; /* N, static force of the ground on each axle (all its tyres) */
@@ -243,7 +256,7 @@ int bs_half_sim_state_count(const bs_half_sim *s) { return s->nstate; }
 /* Solves tyre i at state y (into s->tr[i]). */
 static int solve_tire(bs_half_sim *s, int i, const double y[])
 {
-    double xh = y[BS_HS_X] - i * s->def.wheelbase;
+    double xh = y[BS_HS_X] - s->x_axle[i];
     double zh = s->stat.hub_height[i] + y[BS_HS_ZF + 2 * i];
     bs_status st = bs_tire_model_force(s->tm[i], s->prof, xh, zh, &s->tr[i], &s->err);
     if (st != BS_OK) {
@@ -269,7 +282,7 @@ static void compression(const bs_half_sim *s, int i, const double y[], double *c
 static double wheel_fz(const bs_half_sim *s, int i, double fs, const double yd[])
 {
     const bs_axle_def *ax = &s->def.axle[i];
-    return (ax->wheel_mass * yd[BS_HS_VF + 2 * i] + s->weight_axle[i] + fs) / ax->tires;
+    return (ax->wheel_mass * yd[BS_HS_VF + 2 * i] + s->weight_axle[i] + fs) / s->ntires[i];
 }
 
 /* An output sample inside a step: its time, the interpolated state's
@@ -283,18 +296,21 @@ typedef struct sample_at {
 /* Accelerations at state y (f = dy/dt) with the tyre results s->tr. At an
  * output sample (at not NULL) a tyre whose step interpolates gets its
  * result here, F_z from the wheel's own equation (bs_sample_step), and the
- * energy integrals' rates are left out (a sample does not need them). */
-static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_at *at)
+ * energy integrals' rates are left out (a sample does not need them).
+ * Inlined into its two callers, each gets its own copy: eval's with the
+ * tests of at folded away and no call (issue 13: 1.3 % of a crossing). */
+static inline __attribute__((always_inline)) void dynamics(bs_half_sim *s, const double y[],
+                                                           double f[], const sample_at *at)
 {
     const bs_half_def *d = &s->def;
     double fx = 0, fz[2], power = 0, dissip = 0;
     for (int i = 0; i < 2; i++) {
-        int nt = d->axle[i].tires;
+        double nt = s->ntires[i];
         double c, cd;
         compression(s, i, y, &c, &cd);
         s->comp[i] = c;
         double fd;
-        s->fs[i] = bs_suspension_force_parts(s->sus[i], c, cd, &fd);
+        s->fs[i] = bs_suspension_quick_parts(&s->susq[i], c, cd, &fd);
         if (at && at->step[i].interpolate) {
             bs_sample_step_tire(&at->step[i], at->t, y[BS_HS_ZF + 2 * i],
                                 wheel_fz(s, i, s->fs[i], at->yd), &s->tr[i]);
@@ -313,39 +329,38 @@ static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_
      * link) has the velocity at which its two links carry the same force */
     double vel[MAX_SEAT_MASSES];
     for (int j = 0; j < s->nm; j++) {
-        int ij = seat_mass_index(s, j);
-        vel[j] = y[ij + 1];
-        f[ij + 1] = 0.0;
-    }
-    for (int j = 0; j < s->nm; j++) {
         const seat_mass *m = &s->sm[j];
-        int ij = seat_mass_index(s, j);
+        int ij = m->iy;
         double up, vp;
-        if (m->parent < 0) {
-            double xs = d->seat[m->seat].x;
-            up = y[BS_HS_Z] + xs * y[BS_HS_TH];
-            vp = y[BS_HS_VZ] + xs * y[BS_HS_W];
+        if (m->iy_parent < 0) {
+            up = y[BS_HS_Z] + m->x * y[BS_HS_TH];
+            vp = y[BS_HS_VZ] + m->x * y[BS_HS_W];
         } else {
-            up = y[seat_mass_index(s, m->parent)];
-            vp = vel[m->parent];
+            up = y[m->iy_parent];
+            vp = vel[m->parent]; /* parent < j: already set */
         }
+        double spring = m->k * (up - y[ij]);
+        double v = y[ij + 1];
         if (m->node) {
-            const seat_mass *ch = &s->sm[m->child];
-            int ic = seat_mass_index(s, m->child);
-            vel[j] = (m->k * (up - y[ij]) + m->c * vp - ch->k * (y[ij] - y[ic]) + ch->c * y[ic + 1]) /
-                     (m->c + ch->c);
+            int ic = m->iy_child;
+            v = (spring + m->c * vp - m->k_child * (y[ij] - y[ic]) + m->c_child * y[ic + 1]) /
+                m->c_sum;
         }
-        double rate = vp - vel[j];
-        double force = m->k * (up - y[ij]) + m->c * rate; /* up on the mass (or node) */
-        dissip += m->c * rate * rate;
-        f[ij] = vel[j];
+        vel[j] = v;
+        double rate = vp - v;
+        double force = spring + m->c * rate; /* up on the mass (or node) */
+        if (!at)
+            dissip += m->c * rate * rate;
+        f[ij] = v;
+        /* the masses resting on it come later and take their forces off */
+        f[ij + 1] = 0.0;
         if (!m->node)
             f[ij + 1] += force / m->m;
-        if (m->parent < 0) {
+        if (m->iy_parent < 0) {
             fbody -= force;
-            qth -= d->seat[m->seat].x * force;
-        } else if (!s->sm[m->parent].node) {
-            f[seat_mass_index(s, m->parent) + 1] -= force / s->sm[m->parent].m;
+            qth -= m->x * force;
+        } else if (m->iv_parent >= 0) {
+            f[m->iv_parent] -= force / m->m_parent;
         }
     }
     double ax, ath;
@@ -373,15 +388,35 @@ static void dynamics(bs_half_sim *s, const double y[], double f[], const sample_
     f[s->se + 2] = s->fdrive * y[BS_HS_VX];
 }
 
+/* 1 if y[0 .. n-1] are all finite. y - y is 0 for a finite y and NaN
+ * otherwise, and a sum of such terms is 0 exactly when every term is, in
+ * any order: four sums side by side (two SSE2 pairs) rather than one chain
+ * of n additions, at every evaluation. */
+static int state_finite(const double y[], int n)
+{
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+        a0 += y[k] - y[k];
+        a1 += y[k + 1] - y[k + 1];
+        a2 += y[k + 2] - y[k + 2];
+        a3 += y[k + 3] - y[k + 3];
+    }
+    if (k + 2 <= n) {
+        a0 += y[k] - y[k];
+        a1 += y[k + 1] - y[k + 1];
+        k += 2;
+    }
+    if (k < n)
+        a2 += y[k] - y[k];
+    return (a0 + a1) + (a2 + a3) == 0.0;
+}
+
 /* Accelerations at state y; both tyres are solved there. */
 static int eval(bs_half_sim *s, const double y[], double f[])
 {
     s->rhs_evals++;
-    /* y - y is 0 for a finite y and NaN otherwise: one test for the state */
-    double nf = 0.0;
-    for (int k = 0; k < s->nstate; k++)
-        nf += y[k] - y[k];
-    if (nf != 0.0) {
+    if (!state_finite(y, s->nstate)) {
         s->st = bs_error_set(&s->err, BS_ENUMERIC, "the state became non-finite (NaN or infinity)");
         return GSL_EBADFUNC;
     }
@@ -524,6 +559,31 @@ static bs_status build_seat(bs_half_sim *s, int k, bs_error *err)
     return BS_OK;
 }
 
+/* Fills the seat masses' state indices and their neighbours' links, which
+ * dynamics would otherwise look up at every evaluation. */
+static void link_seat_masses(bs_half_sim *s)
+{
+    for (int j = 0; j < s->nm; j++) {
+        seat_mass *m = &s->sm[j];
+        m->x = s->def.seat[m->seat].x;
+        m->iy = seat_mass_index(s, j);
+        m->iy_parent = m->parent < 0 ? -1 : seat_mass_index(s, m->parent);
+        m->iv_parent = -1;
+        m->m_parent = 0.0;
+        if (m->parent >= 0 && !s->sm[m->parent].node) {
+            m->iv_parent = seat_mass_index(s, m->parent) + 1;
+            m->m_parent = s->sm[m->parent].m;
+        }
+        if (m->node) {
+            const seat_mass *ch = &s->sm[m->child];
+            m->iy_child = seat_mass_index(s, m->child);
+            m->k_child = ch->k;
+            m->c_child = ch->c;
+            m->c_sum = m->c + ch->c;
+        }
+    }
+}
+
 /* The fastest mode of the vehicle for bs_run_check_stiffness: each wheel on
  * its spring and tyres, the body on both springs, each seat mass on its
  * links, and the relaxation rate of a seat-pan node. what names it. */
@@ -582,12 +642,17 @@ bs_half_sim *bs_half_sim_create(const bs_half_def *def, const bs_profile *profil
     double a = d->cg_to_front, b = d->wheelbase - d->cg_to_front, h = d->cg_height;
     s->s_axle[0] = a;
     s->s_axle[1] = -b;
+    for (int i = 0; i < 2; i++) {
+        s->x_axle[i] = i * d->wheelbase;
+        s->ntires[i] = d->axle[i].tires;
+    }
     s->inertia = d->pitch_inertia > 0 ? d->pitch_inertia : d->body_mass * a * b;
     for (int k = 0; k < d->nseats; k++)
         if (build_seat(s, k, err) != BS_OK) {
             bs_half_sim_free(s);
             return NULL;
         }
+    link_seat_masses(s);
     /* static equilibrium */
     double g = d->gravity, mseat = 0, moment = 0;
     for (int k = 0; k < d->nseats; k++) {
@@ -632,6 +697,7 @@ bs_half_sim *bs_half_sim_create(const bs_half_def *def, const bs_profile *profil
             bs_half_sim_free(s);
             return NULL;
         }
+        bs_suspension_quick_init(&s->susq[i], s->sus[i]);
         s->tm[i] = bs_tire_model_create((bs_tire_model_kind)d->tire_model[i], &d->tire[i],
                                         d->point_stiffness[i], s->stat.tire_load[i], err);
         if (!s->tm[i] ||
@@ -841,7 +907,7 @@ static int sample(sampler *sp, double t, const double y[])
         const bs_tire_result *tr = &s->tr[i];
         bs_axle_summary *ax = &m->axle[i];
         double azw = f[BS_HS_VF + 2 * i], comp = s->comp[i];
-        double xh = y[BS_HS_X] - i * d->wheelbase;
+        double xh = y[BS_HS_X] - s->x_axle[i];
         upd_max(&ax->tire_fz_max_n, tr->fz, first);
         upd_min(&ax->tire_fz_min_n, tr->fz, first);
         upd_max(&ax->tire_fx_max_n, tr->fx, first);
@@ -1019,7 +1085,8 @@ bs_status bs_half_sim_run(bs_half_sim *s, double speed_ms, bs_channels *series,
                 bs_hermite_mid((size_t)s->se, t - t0, yp, fp, y, f, ym, ym + s->se);
             double c, cd;
             compression(s, i, ym, &c, &cd);
-            double fzm = wheel_fz(s, i, bs_suspension_force(s->sus[i], c, cd), ym + s->se);
+            double fd, fsm = bs_suspension_quick_parts(&s->susq[i], c, cd, &fd);
+            double fzm = wheel_fz(s, i, fsm, ym + s->se);
             bs_sample_step_check(st, s->kt[i], ym[BS_HS_ZF + 2 * i], fzm,
                                  BS_SAMPLE_FZ_TOL * s->tire_load[i]);
         }
