@@ -15,6 +15,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "integrator.h"
+#include "suspension_internal.h"
 
 /* ------------------------------------------------------------ defs */
 

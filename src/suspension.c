@@ -10,6 +10,7 @@
  * integral up to each row are computed once when the table is loaded.
  */
 #include "bumpsim/suspension.h"
+#include "suspension_internal.h"
 
 #include <errno.h>
 #include <math.h>

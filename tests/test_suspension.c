@@ -18,6 +18,7 @@
 #include <gsl/gsl_integration.h>
 
 #include "bumpsim/suspension.h"
+#include "suspension_internal.h"
 
 #ifndef BUMPSIM_SOURCE_DIR
 #define BUMPSIM_SOURCE_DIR "."
