@@ -10,7 +10,13 @@
  *   bench_instr solve [N]   warm belt solves over the paper's bump (the
  *                           traverse of bench_tire: 2000 hub positions from
  *                           -0.4 to 1.3 m at the static hub height); only the
- *                           solves with the bump under the tyre are measured
+ *                           solves of the general path (the bump within the
+ *                           tyre's reach) are measured
+ *   bench_instr window [N]  the same traverse, every solve with the bump in
+ *                           the tyre's window [x - r_f, x + r_f] measured,
+ *                           whichever path it takes (the set `solve`
+ *                           measured before the flat path took the level
+ *                           road within the window but out of reach)
  *   bench_instr cross [N]   one 40 km/h crossing of the paper's bump, quarter
  *                           car, belt tyre with N nodes (default 360), no series
  *   bench_instr csv DIR     the 40 km/h series written as CSV into DIR (per row)
@@ -28,6 +34,7 @@
 #include "bumpsim/scenario.h"
 #include "bumpsim/sim.h"
 #include "bumpsim/tire.h"
+#include "profile_internal.h" /* bs_profile_flat_under: the window test */
 
 #define POSITIONS 2000
 
@@ -47,7 +54,9 @@ __attribute__((noinline)) static void measured_solve(bs_tire *t, const bs_profil
         die("solve", &e);
 }
 
-static int case_solve(int nodes)
+/* window = 0: the general path's solves; 1: every solve with the bump in
+ * the window. */
+static int case_solve(int nodes, int window)
 {
     bs_error e;
     bs_profile_def pd = bs_profile_def_default();
@@ -61,6 +70,7 @@ static int case_solve(int nodes)
         die("tyre", &e);
     const double zh = 0.3135 - 0.037; /* as bench_tire: ~7.65 kN on flat road */
     unsigned char *belt = malloc(POSITIONS);
+    double zw;
     double x0 = -0.4, x1 = 1.3, check = 0;
     bs_tire_result res;
     /* warm-up pass: which positions have the bump under the tyre */
@@ -68,7 +78,8 @@ static int case_solve(int nodes)
         double x = x0 + (x1 - x0) * k / (POSITIONS - 1);
         if (bs_tire_solve(t, bump, x, zh, &res, &e) != BS_OK)
             die("solve", &e);
-        belt[k] = !res.flat;
+        belt[k] = window ? !bs_profile_flat_under(bump, x - td.free_radius, x + td.free_radius, &zw)
+                         : !res.flat;
     }
     bs_tire_reset(t);
     long units = 0, cold = 0, iters = 0, contact = 0, cand = 0;
@@ -86,9 +97,11 @@ static int case_solve(int nodes)
         check += res.fz;
     }
     (void)cand;
-    printf("solve N=%d: units %ld (belt solves, %ld of them fell back to cold; %.2f rounds and "
+    printf("%s N=%d: units %ld (%s, %ld of them fell back to cold; %.2f rounds and "
            "%.1f contact nodes a solve), checksum %.9g\n",
-           nodes, units, cold, (double)iters / units, (double)contact / units, check);
+           window ? "window" : "solve", nodes, units,
+           window ? "solves with the bump in the window" : "belt solves", cold,
+           (double)iters / units, (double)contact / units, check);
     free(belt);
     bs_tire_free(t);
     bs_profile_free(bump);
@@ -210,7 +223,9 @@ int main(int argc, char **argv)
     const char *c = argc > 1 ? argv[1] : "";
     int nodes = argc > 2 ? atoi(argv[2]) : 360;
     if (!strcmp(c, "solve"))
-        return case_solve(nodes);
+        return case_solve(nodes, 0);
+    if (!strcmp(c, "window"))
+        return case_solve(nodes, 1);
     if (!strcmp(c, "cross"))
         return case_cross(nodes);
     if (!strcmp(c, "csv"))
@@ -218,10 +233,11 @@ int main(int argc, char **argv)
     if (!strcmp(c, "format"))
         return case_format();
     if (*c) {
-        fprintf(stderr, "usage: bench_instr [solve [N] | cross [N] | csv DIR | format]\n");
+        fprintf(stderr, "usage: bench_instr [solve [N] | window [N] | cross [N] | csv DIR | format]\n");
         return 2;
     }
-    case_solve(360);
+    case_solve(360, 0);
+    case_solve(360, 1);
     case_cross(360);
     case_csv(".");
     case_format();

@@ -20,6 +20,7 @@ units() { sed -n 's/.*units \([0-9]*\).*/\1/p' "$tmp/out"; }
 measured() { count --toggle-collect='measured_*' "$build/bench_instr" "$@"; }
 
 solve=$(measured solve 360); nsolve=$(units)
+window=$(measured window 360); nwindow=$(units)
 cross=$(measured cross 360); crossinfo=$(sed 's/^[^(]*//' "$tmp/out")
 cross8=$(measured cross 2880)
 csv=$(measured csv "$tmp"); ncsv=$(units)
@@ -30,11 +31,12 @@ q40=$(count --toggle-collect=bs_sim_run "$build/bench_halfcar" quarter)
 h40=$(count --toggle-collect=bs_half_sim_run "$build/bench_halfcar" half)
 h40ns=$(BENCH_NOSEAT=1 count --toggle-collect=bs_half_sim_run "$build/bench_halfcar" half)
 
-awk -v solve="$solve" -v nsolve="$nsolve" -v cross="$cross" -v cross8="$cross8" \
+awk -v solve="$solve" -v nsolve="$nsolve" -v window="$window" -v nwindow="$nwindow" -v cross="$cross" -v cross8="$cross8" \
     -v csv="$csv" -v ncsv="$ncsv" -v fmt="$fmt" -v nfmt="$nfmt" -v run="$run" \
     -v info="$crossinfo" -v q40="$q40" -v h40="$h40" -v h40ns="$h40ns" 'BEGIN {
     printf "%-58s %14s %s\n", "what (callgrind, instructions)", "count", "goal (issue 13)"
     printf "%-58s %14.0f %s\n", "warm belt solve, N = 360, paper bump (per solve)", solve / nsolve, "<= 10 k"
+    printf "%-58s %14.0f\n", "  every solve with the bump in the window (per solve)", window / nwindow
     printf "%-58s %14.0f %s\n", "one 40 km/h crossing, quarter car, belt, no files", cross, "<= 15 M"
     printf "%-58s %14.0f\n", "  the same crossing at N = 2880", cross8
     printf "%-58s %14.2f %s\n", "  ratio N = 2880 / N = 360", cross8 / cross, "<= 4"
