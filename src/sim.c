@@ -6,6 +6,9 @@
 #include <string.h>
 #include <strings.h>
 #include <time.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <gsl/gsl_errno.h>
 
@@ -424,6 +427,43 @@ static double wheel_fz(const bs_sim *s, double fs, const double yd[])
     return s->veh.wheel_mass * (yd[SVZF] + s->veh.gravity) + fs;
 }
 
+/* The samples' running extremes, two at a time: hi holds the maxima of the
+ * body's vertical and fore-aft accelerations, the wheel's acceleration,
+ * F_z, F_x, |travel|, compression and extension; lo the minima of the
+ * body's two accelerations, F_z and F_x. Copied into the summary when the
+ * run ends. */
+typedef struct extremes {
+    double hi[8], lo[4];
+} extremes;
+
+/* h[0], h[1] = max(h[0], a), max(h[1], b) as the tests a > h[0], b > h[1]
+ * take them: SSE2's MAXPD keeps its second operand when the first is not
+ * greater (NaN included), as the scalar test does. */
+static inline void pair_max(double *h, double a, double b)
+{
+#if defined(__SSE2__)
+    _mm_storeu_pd(h, _mm_max_pd(_mm_set_pd(b, a), _mm_loadu_pd(h)));
+#else
+    if (a > h[0])
+        h[0] = a;
+    if (b > h[1])
+        h[1] = b;
+#endif
+}
+
+/* The same for minima (MINPD). */
+static inline void pair_min(double *l, double a, double b)
+{
+#if defined(__SSE2__)
+    _mm_storeu_pd(l, _mm_min_pd(_mm_set_pd(b, a), _mm_loadu_pd(l)));
+#else
+    if (a < l[0])
+        l[0] = a;
+    if (b < l[1])
+        l[1] = b;
+#endif
+}
+
 typedef struct sampler {
     bs_sim *s;
     bs_series *ser;
@@ -435,6 +475,7 @@ typedef struct sampler {
     double last_t;
     bs_sample_step step; /* the step being sampled: its ends' tyre results */
     const double *yd;    /* the interpolated state's derivative (inside a step) */
+    extremes ext;
 } sampler;
 
 /* Records one sample at time t and state y. */
@@ -462,25 +503,20 @@ static int sample(sampler *sp, double t, const double y[])
     const bs_tire_result *tr = &s->tr;
     double susp = y[SZF] - y[SZV];
     bs_run_summary *m = sp->sum;
+    extremes *e = &sp->ext;
     if (sp->next == 0) {
-        m->body_az_max_ms2 = m->body_az_min_ms2 = azb;
-        m->body_ax_max_ms2 = m->body_ax_min_ms2 = axb;
-        m->wheel_az_max_ms2 = azw;
-        m->tire_fz_max_n = m->tire_fz_min_n = tr->fz;
-        m->tire_fx_max_n = m->tire_fx_min_n = tr->fx;
+        e->hi[0] = e->lo[0] = azb;
+        e->hi[1] = e->lo[1] = axb;
+        e->hi[2] = azw;
+        e->hi[3] = e->lo[2] = tr->fz;
+        e->hi[4] = e->lo[3] = tr->fx;
     }
-    if (azb > m->body_az_max_ms2) m->body_az_max_ms2 = azb;
-    if (azb < m->body_az_min_ms2) m->body_az_min_ms2 = azb;
-    if (axb > m->body_ax_max_ms2) m->body_ax_max_ms2 = axb;
-    if (axb < m->body_ax_min_ms2) m->body_ax_min_ms2 = axb;
-    if (azw > m->wheel_az_max_ms2) m->wheel_az_max_ms2 = azw;
-    if (tr->fz > m->tire_fz_max_n) m->tire_fz_max_n = tr->fz;
-    if (tr->fz < m->tire_fz_min_n) m->tire_fz_min_n = tr->fz;
-    if (tr->fx > m->tire_fx_max_n) m->tire_fx_max_n = tr->fx;
-    if (tr->fx < m->tire_fx_min_n) m->tire_fx_min_n = tr->fx;
-    if (fabs(susp) > m->suspension_travel_max_m) m->suspension_travel_max_m = fabs(susp);
-    if (susp > m->suspension_compression_max_m) m->suspension_compression_max_m = susp;
-    if (-susp > m->suspension_extension_max_m) m->suspension_extension_max_m = -susp;
+    pair_max(e->hi, azb, axb);
+    pair_min(e->lo, azb, axb);
+    pair_max(e->hi + 2, azw, tr->fz);
+    pair_min(e->lo + 2, tr->fz, tr->fx);
+    pair_max(e->hi + 4, tr->fx, fabs(susp));
+    pair_max(e->hi + 6, susp, -susp);
     if (tr->rim_contact)
         m->rim_contact = 1;
     int airborne = tr->contact_nodes == 0 && tr->fz <= 0.0;
@@ -629,6 +665,18 @@ bs_status bs_sim_run(bs_sim *s, double speed_ms, bs_series *series, bs_run_summa
                               "the vehicle did not clear the profile within run.max_time = %g s",
                               run->max_time);
     }
+    sum->body_az_max_ms2 = sp.ext.hi[0];
+    sum->body_ax_max_ms2 = sp.ext.hi[1];
+    sum->wheel_az_max_ms2 = sp.ext.hi[2];
+    sum->tire_fz_max_n = sp.ext.hi[3];
+    sum->tire_fx_max_n = sp.ext.hi[4];
+    sum->suspension_travel_max_m = sp.ext.hi[5];
+    sum->suspension_compression_max_m = sp.ext.hi[6];
+    sum->suspension_extension_max_m = sp.ext.hi[7];
+    sum->body_az_min_ms2 = sp.ext.lo[0];
+    sum->body_ax_min_ms2 = sp.ext.lo[1];
+    sum->tire_fz_min_n = sp.ext.lo[2];
+    sum->tire_fx_min_n = sp.ext.lo[3];
     /* close open events */
     {
         double tl = sp.last_t;
