@@ -105,6 +105,10 @@ bs_profile *bs_profile_create_polyline(const double *x, const double *z, size_t 
         p->xz[2 * k] = x[k];
         p->xz[2 * k + 1] = z[k];
     }
+    p->x_first = x[0];
+    p->x_last = x[n - 1];
+    p->z_first = z[0];
+    p->z_last = z[n - 1];
     p->seg_len2_max = 0;
     for (size_t k = 0; k + 1 < n; k++) {
         double dx = x[k + 1] - x[k], dz = z[k + 1] - z[k], l2 = dx * dx + dz * dz;
@@ -509,6 +513,14 @@ int bs_profile_flat_under_near(const bs_profile *p, double xl, double xr, double
         *zg = Z[n - 1];
         return 1;
     }
+    return bs_profile_flat_under_within(p, xl, xr, zg, hint);
+}
+
+int bs_profile_flat_under_within(const bs_profile *p, double xl, double xr, double *zg,
+                                 size_t *hint)
+{
+    const double *X = p->x, *Z = p->z;
+    size_t n = p->n;
     /* vertices k0..k1 bound the window (the flat extensions continue the
      * end heights); it is level if they all share one height */
     size_t k0 = xl < X[0] ? 0 : bs_profile_locate_near(p, xl, hint);

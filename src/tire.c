@@ -147,6 +147,21 @@ bs_status bs_tire_def_validate(const bs_tire_def *d, bs_error *err)
     return BS_OK;
 }
 
+/* What the flat-road solve reads for a contact run |j| <= J, in one row so
+ * that one base address serves them all. The prefix sums are
+ *   fc0 = sum_{|j|<=J} c_j, fp = sum_{j=-J}^{J-1} c_j,
+ *   fq = sum_{j=-J}^{J-1} c_j / c_{j+1},
+ * and the products and sums below are the ones flat_solve needs, rounded
+ * once here exactly as they would be there. */
+typedef struct flat_row {
+    double c, s;  /* cos, sin of J dphi (cs[J], sn[J]) */
+    double rfc0;  /* m, rf fc0 */
+    double rfp;   /* m, rf fp */
+    double fq;
+    double fa;    /* arc_end[m] + arc_far[m], m = n - 2 J - 1: the first free node's
+                     deflection per unit deflection of the run's end nodes */
+} flat_row;
+
 struct bs_tire {
     bs_tire_def def;
     int n;          /* nodes */
@@ -197,14 +212,15 @@ struct bs_tire {
 
     /* Flat road (design §2: the answer depends on the deflection alone).
      * Over a contact run |j| <= J on flat ground, delta_j = rf - h / c_j, so
-     * the force sums are prefix sums: fc0[J] = sum_{|j|<=J} c_j,
-     * fp[J] = sum_{j=-J}^{J-1} c_j, fq[J] = sum_{j=-J}^{J-1} c_j / c_{j+1}. */
-    int flat_jmax;       /* largest J the tables hold (c_{J+1} > 0) */
-    double *fc0, *fp, *fq;
+     * the force sums are prefix sums (flat_row). */
+    int flat_jmax;       /* largest J the table holds (c_{J+1} > 0) */
+    int half;            /* n / 2, the widest candidate half-width */
+    flat_row *frow;      /* frow[J], J = 0..flat_jmax */
+    double kb2;          /* N/m, 2 kb */
     int flat_warm_J;     /* J of the last flat solve, -1 if none */
     int flat_warm_Jc;    /* its candidate half-width, -1 if none */
-    int flat_pending;    /* the last solve was flat and not yet materialised */
-    int flat_J, flat_Jc; /* its contact half-width and candidate half-width */
+    int flat_pending;    /* the last solve was flat and not yet materialised (its J and Jc
+                            are flat_warm_J, flat_warm_Jc) */
     double flat_h;       /* its hub height above the ground, m */
 
     /* The profile searches of the last solve (bs_profile_locate_near), and
@@ -285,10 +301,9 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->flat_jmax = n / 4 - 2;
     if (t->flat_jmax < 0)
         t->flat_jmax = 0;
-    t->fc0 = malloc((t->flat_jmax + 1) * sizeof *t->fc0);
-    t->fp = malloc((t->flat_jmax + 1) * sizeof *t->fp);
-    t->fq = malloc((t->flat_jmax + 1) * sizeof *t->fq);
-    if (!t->rtab || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->om2 || !t->rqp || !t->rom2 || !t->rho || !t->cj || !t->cdelta || !t->cr ||
+    t->half = n / 2;
+    t->frow = malloc((t->flat_jmax + 1) * sizeof *t->frow);
+    if (!t->rtab || !t->jnode || !t->frow || !t->sn || !t->cs || !t->qpow || !t->omq || !t->om2 || !t->rqp || !t->rom2 || !t->rho || !t->cj || !t->cdelta || !t->cr ||
         !t->cg || !t->cd || !t->cact || !t->alist || !t->cprev || !t->cnext || !t->wstack ||
         !t->arc_end || !t->arc_far || !t->prev || !t->prev_list || !t->d ||
         !t->delta || !t->g || !t->contact || !t->wlist) {
@@ -325,14 +340,24 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
         t->rtab[2 * (j + t->joff) + 1] = t->sn[i];
         t->jnode[j + t->joff] = i;
     }
-    t->fc0[0] = 1.0;
-    t->fp[0] = t->fq[0] = 0.0;
-    for (int J = 1; J <= t->flat_jmax; J++) {
-        double cJ = t->cs[J], cJm = t->cs[J - 1];
-        t->fc0[J] = t->fc0[J - 1] + 2.0 * cJ;
-        t->fp[J] = t->fp[J - 1] + cJ + cJm;
-        t->fq[J] = t->fq[J - 1] + cJ / cJm + cJm / cJ;
+    {
+        double fc0 = 1.0, fp = 0.0, fq = 0.0;
+        for (int J = 0; J <= t->flat_jmax; J++) {
+            double cJ = t->cs[J];
+            if (J > 0) {
+                double cJm = t->cs[J - 1];
+                fc0 = fc0 + 2.0 * cJ;
+                fp = fp + cJ + cJm;
+                fq = fq + cJ / cJm + cJm / cJ;
+            }
+            t->frow[J].c = cJ;
+            t->frow[J].s = t->sn[J];
+            t->frow[J].rfc0 = t->rf * fc0;
+            t->frow[J].rfp = t->rf * fp;
+            t->frow[J].fq = fq;
+        }
     }
+    t->kb2 = 2.0 * t->kb;
     /* q = exp(-mu), cosh(mu) = 1 + K1 / (2 kb); q = 0 for a pure radial tyre. */
     double q, lq;
     if (t->kb > 0) {
@@ -362,6 +387,10 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     for (int m = 1; m < n; m++) {
         t->arc_end[m] = arc_ratio(t, m, m);
         t->arc_far[m] = arc_ratio(t, 1, m);
+    }
+    for (int J = 0; J <= t->flat_jmax; J++) {
+        int m = n - 2 * J - 1;
+        t->frow[J].fa = t->arc_end[m] + t->arc_far[m];
     }
     return t;
 }
@@ -399,16 +428,13 @@ void bs_tire_free(bs_tire *t)
     free(t->g);
     free(t->contact);
     free(t->wlist);
-    free(t->fc0);
-    free(t->fp);
-    free(t->fq);
+    free(t->frow);
     free(t);
 }
 
 const bs_tire_def *bs_tire_get_def(const bs_tire *t) { return &t->def; }
 
 static void flat_materialize(bs_tire *t);
-static bs_status flat_solve(bs_tire *t, double deflection, bs_tire_result *res, bs_error *err);
 
 void bs_tire_reset(bs_tire *t)
 {
@@ -1648,41 +1674,232 @@ static void rim_force(const bs_tire *t, double rmin, double ux, double uz, bs_ti
     }
 }
 
-bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
-                        bs_tire_result *res, bs_error *err)
+/* Flat-road contact set: the run |j| <= J (design: on flat ground the
+ * contact set is one interval, symmetric about straight down, because
+ * delta_j is concave in j while a free belt arc is convex). Builds the
+ * candidate arrays so the per-node views and warm starts see it. */
+static void flat_materialize(bs_tire *t)
 {
-    if (!isfinite(xh) || !isfinite(zh))
-        return bs_error_set(err, BS_ENUMERIC, "tyre: hub position is not finite (x %g, z %g)",
-                            xh, zh);
+    const double rf = t->rf, h = t->flat_h;
+    const int J = t->flat_warm_J, Jc = t->flat_warm_Jc;
+    int nc = 0;
+    for (int j = -Jc; j <= Jc; j++) {
+        int i = node_of(t, j);
+        t->cj[nc] = j;
+        t->cdelta[nc] = rf - h / t->cs[i];
+        t->cact[nc] = (j >= -J && j <= J);
+        nc++;
+    }
+    t->ncand = nc;
+    active_pass(t, 1);
+    t->nprev = 0;
+    for (int k = 0; k < nc; k++)
+        if (t->cact[k])
+            t->prev_list[t->nprev++] = t->cj[k];
+    t->flat_pending = 0;
+    t->cact_stale = 0;
+}
+
+/* Deflection of the first free node next to the run |j| <= J (r =
+ * frow + J, hJ = h / c_J), and whether every free candidate J < j <= Jc
+ * stays on or above the ground. Checking j = J + 1 is enough: on the free
+ * arc d_j is a positive sum of exponentials (convex in j) and delta_j =
+ * rf - h / cos(j dphi) is concave, so their difference is convex, zero at
+ * J and >= 0 at J + 1, hence >= 0 beyond. */
+static inline double flat_free(const bs_tire *t, const flat_row *r, int J, int Jc, double h,
+                               double hJ, int *feasible)
+{
+    const double rf = t->rf;
+    double d1 = (rf - hJ) * r->fa;
+    *feasible = J + 1 > Jc || d1 >= rf - h / r[1].c;
+    return d1;
+}
+
+/* Contact force at the end node J of the run. */
+static inline double flat_end_force(const bs_tire *t, const flat_row *r, int J, double h,
+                                    double hJ, double d1)
+{
+    const double rf = t->rf;
+    double inner = J == 0 ? d1 : rf - h / r[-1].c;
+    return t->Kd * (rf - hJ) - t->kb * (inner + d1);
+}
+
+/* Contact reaching the horizontal (Jc > flat_jmax): not a tyre any more,
+ * but solved with the general path all the same. Out of line: it never
+ * happens in a crossing. */
+static __attribute__((noinline)) bs_status flat_wide(bs_tire *t, double h, int Jc,
+                                                     bs_tire_result *res)
+{
+    const double rf = t->rf;
+    memset(res, 0, sizeof *res);
+    res->flat = 1;
+    int nc = 0;
+    prev_mark(t, 1);
+    for (int j = -Jc; j <= Jc; j++) {
+        int i = node_of(t, j);
+        t->cj[nc] = j;
+        t->cdelta[nc] = rf - h / t->cs[i];
+        t->cact[nc] = t->prev[i]; /* warm start */
+        nc++;
+    }
+    prev_mark(t, 0);
+    t->ncand = nc;
+    t->flat_pending = 0;
+    t->flat_warm_J = -1;
+    t->flat_warm_Jc = -1;
+    solve_lcp(t, res, 0);
+    rim_force(t, h, 0.0, -1.0, res);
+    return BS_OK;
+}
+
+static inline __attribute__((always_inline)) bs_status
+flat_solve(bs_tire *t, double deflection, bs_tire_result *res, bs_error *err)
+{
+    const double rf = t->rf;
+    double h = rf - deflection;
+    if (!isfinite(deflection))
+        return bs_error_set(err, BS_ENUMERIC, "tyre: deflection is not finite");
+    if (!(h > 0))
+        return bs_error_set(err, BS_EBOTTOM,
+                            "tyre bottomed out: deflection %.6g m puts the hub in the ground "
+                            "(free radius %.6g m)", deflection, rf);
+    /* res is written at the end (a store through it would make the
+     * compiler read t's fields again) */
+    t->full_valid = 0;
+    const double *cs = t->cs;
+    /* Candidates: |j| <= Jc with c_j > h / rf (the ray meets the ground
+     * inside the free radius). */
+    double cmin = h / rf;
+    int Jc = -1;
+    if (deflection > 0) {
+        /* Start from the last flat solve's candidates (a time step moves
+         * them by a node at most), else from straight down. Both tests are
+         * true on a prefix 0..Jc of 0..half (c_j does not increase there),
+         * so the two walks end at its end from any start; the first needs
+         * no bound: c_{half + 1} = -cos(dphi) (n even) or -cos(dphi / 2)
+         * (n odd) is < 0 < cmin. */
+        Jc = t->flat_warm_Jc >= 0 ? t->flat_warm_Jc : 0;
+        while (cs[Jc + 1] > cmin)
+            Jc++;
+        while (Jc >= 0 && !(cs[Jc] > cmin && h / cs[Jc] < rf))
+            Jc--;
+    }
+    if (Jc > t->flat_jmax)
+        return flat_wide(t, h, Jc, res);
+    int J = -1, passes = 0, cold = 1;
+    double fz = 0.0, clen = 0.0;
+    if (Jc >= 0) {
+        J = Jc;
+        if (t->warm && t->flat_warm_J >= 0) {
+            J = t->flat_warm_J < Jc ? t->flat_warm_J : Jc;
+            cold = 0;
+        }
+        const flat_row *frow = t->frow;
+        int feasible;
+        double hJ = h / frow[J].c; /* h / c_J, the same division each use */
+        double d1 = flat_free(t, frow + J, J, Jc, h, hJ, &feasible);
+        double g = flat_end_force(t, frow + J, J, h, hJ, d1);
+        passes = 1;
+        if (g < 0) {
+            /* release from the ends (the cold algorithm, by symmetry) */
+            while (g < 0 && J > 0) {
+                J--;
+                hJ = h / frow[J].c;
+                d1 = flat_free(t, frow + J, J, Jc, h, hJ, &feasible);
+                g = flat_end_force(t, frow + J, J, h, hJ, d1);
+                passes++;
+            }
+        } else {
+            while (!feasible && J < Jc) {
+                J++;
+                hJ = h / frow[J].c;
+                d1 = flat_free(t, frow + J, J, Jc, h, hJ, &feasible);
+                g = flat_end_force(t, frow + J, J, h, hJ, d1);
+                passes++;
+            }
+        }
+        const flat_row *r = frow + J;
+        double sum = t->Kd * (r->rfc0 - h * (2 * J + 1)) -
+                     t->kb2 * (r->rfp - h * r->fq + r->c * d1);
+        fz = t->fscale * sum;
+        clen = 2.0 * h * r->s / r->c + hJ * t->dphi;
+    }
+    t->flat_warm_J = J;
+    t->flat_warm_Jc = Jc;
+    t->flat_h = h;
+    t->flat_pending = 1;
+    t->ncand = 0;
+    /* every field of res, as rim_force(t, h, 0, -1, res) would leave it
+     * (the flat path has no memset of res to pay for) */
+    res->fx = 0.0;
+    res->fz = fz;
+    res->contact_nodes = Jc >= 0 ? 2 * J + 1 : 0;
+    res->contact_length = clen;
+    res->iterations = passes;
+    res->cold = cold;
+    res->flat = 1;
+    if (h < t->def.rim_radius) {
+        rim_force(t, h, 0.0, -1.0, res);
+    } else {
+        res->deflection = h < rf ? rf - h : 0.0;
+        res->rim_contact = 0;
+        res->rim_penetration = 0.0;
+        res->fx_rim = res->fz_rim = 0.0;
+    }
+    return BS_OK;
+}
+
+bs_status bs_tire_solve_flat(bs_tire *t, double deflection, bs_tire_result *res, bs_error *err)
+{
+    t->hx = 0.0;
+    t->hz = t->rf - deflection;
+    return flat_solve(t, deflection, res, err);
+}
+
+/* The hub at (xh, zh) over level ground at height zflat. */
+static inline __attribute__((always_inline)) bs_status
+flat_hub(bs_tire *t, double xh, double zh, double zflat, bs_tire_result *res, bs_error *err)
+{
+    if (!(zh > zflat))
+        return bs_error_set(err, BS_EBOTTOM,
+                            "tyre bottomed out: the hub (x %.6g m, z %.6g m) is in the ground "
+                            "(height %.6g m there)", xh, zh, zflat);
+    t->hx = xh;
+    t->hz = zh;
+    return flat_solve(t, t->rf - (zh - zflat), res, err);
+}
+
+/* flat_hub out of line, for profile_solve (inlined there it costs the
+ * general path instructions). */
+static __attribute__((noinline)) bs_status flat_hub_out(bs_tire *t, double xh, double zh,
+                                                        double zflat, bs_tire_result *res,
+                                                        bs_error *err)
+{
+    return flat_hub(t, xh, zh, zflat, res, err);
+}
+
+/* bs_tire_solve with the tyre's window [xh - rf, xh + rf] reaching onto
+ * the profile (bs_tire_solve has tested the ends): level there (a
+ * plateau) or not, then the walk and the
+ * contact problem. Out of line so that bs_tire_solve's level-road path, most
+ * of a crossing, saves none of the registers this one needs. */
+static __attribute__((noinline)) bs_status profile_solve(bs_tire *t, const bs_profile *p,
+                                                         double xh, double zh,
+                                                         bs_tire_result *res, bs_error *err)
+{
     const double rf = t->rf;
     double zflat;
-    if (t->hint_p != p) {
-        t->hint_p = p;
-        for (int k = 0; k < 5; k++)
-            t->hint[k] = SIZE_MAX;
-    }
-    const int flat = bs_profile_flat_under_near(p, xh - rf, xh + rf, &zflat, &t->hint[0]);
-    double zmax = flat ? zflat : bs_profile_height_max_near(p, xh - rf, xh + rf, &t->hint[1],
-                                                            &t->hint[2]);
-    /* level ground under the whole tyre: the height under the hub is zflat;
-     * otherwise it is at most zmax, so well above zmax (beyond any rounding
-     * of the two) the hub is clear without asking */
-    if (!flat && !(zh > zmax + 1e-9 * (1 + fabs(zmax)))) {
+    if (bs_profile_flat_under_within(p, xh - rf, xh + rf, &zflat, &t->hint[0]))
+        return flat_hub_out(t, xh, zh, zflat, res, err);
+    double zmax = bs_profile_height_max_near(p, xh - rf, xh + rf, &t->hint[1], &t->hint[2]);
+    /* the height under the hub is at most zmax, so well above zmax (beyond
+     * any rounding of the two) the hub is clear without asking */
+    if (!(zh > zmax + 1e-9 * (1 + fabs(zmax)))) {
         double zg = bs_profile_height(p, xh);
         if (!(zh > zg))
             return bs_error_set(err, BS_EBOTTOM,
                                 "tyre bottomed out: the hub (x %.6g m, z %.6g m) is in the ground "
                                 "(height %.6g m there)", xh, zh, zg);
-    }
-    if (flat && !(zh > zflat))
-        return bs_error_set(err, BS_EBOTTOM,
-                            "tyre bottomed out: the hub (x %.6g m, z %.6g m) is in the ground "
-                            "(height %.6g m there)", xh, zh, zflat);
-    if (flat) {
-        bs_status st = flat_solve(t, rf - (zh - zflat), res, err);
-        t->hx = xh;
-        t->hz = zh;
-        return st;
     }
     if (t->flat_pending)
         flat_materialize(t); /* its contact set warm-starts this solve */
@@ -1731,166 +1948,26 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     return BS_OK;
 }
 
-/* Flat-road contact set: the run |j| <= J (design: on flat ground the
- * contact set is one interval, symmetric about straight down, because
- * delta_j is concave in j while a free belt arc is convex). Builds the
- * candidate arrays so the per-node views and warm starts see it. */
-static void flat_materialize(bs_tire *t)
+bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
+                        bs_tire_result *res, bs_error *err)
 {
-    const double rf = t->rf, h = t->flat_h;
-    int nc = 0;
-    for (int j = -t->flat_Jc; j <= t->flat_Jc; j++) {
-        int i = node_of(t, j);
-        t->cj[nc] = j;
-        t->cdelta[nc] = rf - h / t->cs[i];
-        t->cact[nc] = (j >= -t->flat_J && j <= t->flat_J);
-        nc++;
+    if (!isfinite(xh) || !isfinite(zh))
+        return bs_error_set(err, BS_ENUMERIC, "tyre: hub position is not finite (x %g, z %g)",
+                            xh, zh);
+    if (t->hint_p != p) {
+        t->hint_p = p;
+        for (int k = 0; k < 5; k++)
+            t->hint[k] = SIZE_MAX;
     }
-    t->ncand = nc;
-    active_pass(t, 1);
-    t->nprev = 0;
-    for (int k = 0; k < nc; k++)
-        if (t->cact[k])
-            t->prev_list[t->nprev++] = t->cj[k];
-    t->flat_pending = 0;
-    t->cact_stale = 0;
-}
-
-/* Deflection of the first free node next to a run |j| <= J, and whether
- * every free candidate J < j <= Jc stays on or above the ground. Checking
- * j = J + 1 is enough: on the free arc d_j is a positive sum of exponentials
- * (convex in j) and delta_j = rf - h / cos(j dphi) is concave, so their
- * difference is convex, zero at J and >= 0 at J + 1, hence >= 0 beyond. */
-static double flat_free(const bs_tire *t, int J, int Jc, double h, int *feasible)
-{
+    /* Most solves of a crossing have the whole tyre beyond an end of the
+     * profile, on its level extension (bs_profile_flat_under_near's first
+     * answers, without the call): decided here, the rest out of line. */
     const double rf = t->rf;
-    int m = t->n - 2 * J - 1;
-    double dJ = rf - h / t->cs[J];
-    double d1 = dJ * (t->arc_end[m] + t->arc_far[m]); /* arc_ratio(m, m) + arc_ratio(1, m) */
-    *feasible = J + 1 > Jc || d1 >= rf - h / t->cs[J + 1];
-    return d1;
-}
-
-/* Contact force at the end node J of the run. */
-static double flat_end_force(const bs_tire *t, int J, double h, double d1)
-{
-    const double rf = t->rf;
-    double dJ = rf - h / t->cs[J];
-    double inner = J == 0 ? d1 : rf - h / t->cs[J - 1];
-    return t->Kd * dJ - t->kb * (inner + d1);
-}
-
-bs_status bs_tire_solve_flat(bs_tire *t, double deflection, bs_tire_result *res, bs_error *err)
-{
-    bs_status st = flat_solve(t, deflection, res, err);
-    t->hx = 0.0;
-    t->hz = t->rf - deflection;
-    return st;
-}
-
-static bs_status flat_solve(bs_tire *t, double deflection, bs_tire_result *res, bs_error *err)
-{
-    const double rf = t->rf;
-    double h = rf - deflection;
-    if (!isfinite(deflection))
-        return bs_error_set(err, BS_ENUMERIC, "tyre: deflection is not finite");
-    if (!(h > 0))
-        return bs_error_set(err, BS_EBOTTOM,
-                            "tyre bottomed out: deflection %.6g m puts the hub in the ground "
-                            "(free radius %.6g m)", deflection, rf);
-    /* res is written at the end (a store through it would make the
-     * compiler read t's fields again) */
-    t->full_valid = 0;
-    const double *cs = t->cs;
-    const int half = t->n / 2;
-    /* Candidates: |j| <= Jc with c_j > h / rf (the ray meets the ground
-     * inside the free radius). */
-    double cmin = h / rf;
-    int Jc = -1;
-    if (deflection > 0) {
-        /* start from the last flat solve's candidates (a time step moves
-         * them by a node at most), else from the angle itself */
-        Jc = t->flat_warm_Jc >= 0 ? t->flat_warm_Jc : (int)(acos(cmin) / t->dphi);
-        if (Jc > half)
-            Jc = half;
-        while (Jc + 1 <= half && cs[Jc + 1] > cmin)
-            Jc++;
-        while (Jc >= 0 && !(cs[Jc] > cmin && h / cs[Jc] < rf))
-            Jc--;
-    }
-    if (Jc > t->flat_jmax) {
-        memset(res, 0, sizeof *res);
-        res->flat = 1;
-        /* Contact reaching the horizontal: not a tyre any more, but solve it
-         * with the general path all the same. */
-        int nc = 0;
-        prev_mark(t, 1);
-        for (int j = -Jc; j <= Jc; j++) {
-            int i = node_of(t, j);
-            t->cj[nc] = j;
-            t->cdelta[nc] = rf - h / t->cs[i];
-            t->cact[nc] = t->prev[i]; /* warm start */
-            nc++;
-        }
-        prev_mark(t, 0);
-        t->ncand = nc;
-        t->flat_pending = 0;
-        t->flat_warm_J = -1;
-        t->flat_warm_Jc = -1;
-        solve_lcp(t, res, 0);
-        rim_force(t, h, 0.0, -1.0, res);
-        return BS_OK;
-    }
-    int J = -1, passes = 0, cold = 1;
-    double fz = 0.0, clen = 0.0;
-    if (Jc >= 0) {
-        J = Jc;
-        if (t->warm && t->flat_warm_J >= 0) {
-            J = t->flat_warm_J < Jc ? t->flat_warm_J : Jc;
-            cold = 0;
-        }
-        int feasible;
-        double d1 = flat_free(t, J, Jc, h, &feasible);
-        double g = flat_end_force(t, J, h, d1);
-        passes = 1;
-        if (g < 0) {
-            /* release from the ends (the cold algorithm, by symmetry) */
-            while (g < 0 && J > 0) {
-                J--;
-                d1 = flat_free(t, J, Jc, h, &feasible);
-                g = flat_end_force(t, J, h, d1);
-                passes++;
-            }
-        } else {
-            while (!feasible && J < Jc) {
-                J++;
-                d1 = flat_free(t, J, Jc, h, &feasible);
-                g = flat_end_force(t, J, h, d1);
-                passes++;
-            }
-        }
-        double sum = t->Kd * (rf * t->fc0[J] - h * (2 * J + 1)) -
-                     2.0 * t->kb * (rf * t->fp[J] - h * t->fq[J] + cs[J] * d1);
-        fz = t->fscale * sum;
-        clen = 2.0 * h * t->sn[J] / cs[J] + h / cs[J] * t->dphi;
-    }
-    memset(res, 0, sizeof *res);
-    res->flat = 1;
-    res->fz = fz;
-    res->fx = 0.0;
-    res->contact_nodes = Jc >= 0 ? 2 * J + 1 : 0;
-    res->contact_length = clen;
-    res->iterations = passes;
-    res->cold = cold;
-    t->flat_warm_J = J;
-    t->flat_warm_Jc = Jc;
-    t->flat_J = J;
-    t->flat_Jc = Jc;
-    t->flat_h = h;
-    t->flat_pending = 1;
-    t->ncand = 0;
-    rim_force(t, h, 0.0, -1.0, res);
-    return BS_OK;
+    if (xh - rf > p->x_last)
+        return flat_hub(t, xh, zh, p->z_last, res, err);
+    if (xh + rf < p->x_first)
+        return flat_hub(t, xh, zh, p->z_first, res, err);
+    return profile_solve(t, p, xh, zh, res, err);
 }
 
 /* ------------------------------------------------------------ load mode */

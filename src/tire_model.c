@@ -247,18 +247,29 @@ static void add_rim(const bs_tire_model *m, const bs_profile *p, double x, doubl
     res->fz += res->fz_rim;
 }
 
+static bs_status simple_force(bs_tire_model *m, const bs_profile *p, double x, double z,
+                              bs_tire_result *res, bs_error *err);
+
 bs_status bs_tire_model_force(bs_tire_model *m, const bs_profile *p, double x, double z,
                               bs_tire_result *res, bs_error *err)
 {
+    if (m->kind != BS_TIRE_MODEL_BELT)
+        return simple_force(m, p, x, z, res, err);
+    bs_status st = bs_tire_solve(m->belt, p, x, z, res, err);
+    if (res->flat)
+        m->flat_solves++;
+    else
+        m->profile_solves++;
+    return st;
+}
+
+/* The point, disk and cam models. Out of line so that the belt's call
+ * above sets up no frame for them. */
+static __attribute__((noinline)) bs_status simple_force(bs_tire_model *m, const bs_profile *p,
+                                                        double x, double z, bs_tire_result *res,
+                                                        bs_error *err)
+{
     const double rf = m->def.free_radius;
-    if (m->kind == BS_TIRE_MODEL_BELT) {
-        bs_status st = bs_tire_solve(m->belt, p, x, z, res, err);
-        if (res->flat)
-            m->flat_solves++;
-        else
-            m->profile_solves++;
-        return st;
-    }
     if (!isfinite(z) || !isfinite(x))
         return bs_error_set(err, BS_ENUMERIC, "tyre: hub position is not finite (x %g, z %g)", x,
                             z);
