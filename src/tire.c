@@ -72,6 +72,7 @@
 #include <gsl/gsl_roots.h>
 
 #include "profile_internal.h"
+#include "tire_internal.h"
 
 #define WARM_MAX_PASSES 8
 
@@ -160,6 +161,8 @@ typedef struct flat_row {
     double fq;
     double fa;    /* arc_end[m] + arc_far[m], m = n - 2 J - 1: the first free node's
                      deflection per unit deflection of the run's end nodes */
+    double cm, cp; /* cs[J - 1] (unused at J = 0), cs[J + 1]; also 64 bytes a row, so
+                      finding row J is a shift */
 } flat_row;
 
 struct bs_tire {
@@ -222,6 +225,7 @@ struct bs_tire {
     int flat_pending;    /* the last solve was flat and not yet materialised (its J and Jc
                             are flat_warm_J, flat_warm_Jc) */
     double flat_h;       /* its hub height above the ground, m */
+    long profile_solves, flat_solves; /* bs_tire_solve_counts */
 
     /* The profile searches of the last solve (bs_profile_locate_near), and
      * the profile they were on. */
@@ -355,6 +359,8 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
             t->frow[J].rfc0 = t->rf * fc0;
             t->frow[J].rfp = t->rf * fp;
             t->frow[J].fq = fq;
+            t->frow[J].cm = J > 0 ? t->cs[J - 1] : 0.0;
+            t->frow[J].cp = t->cs[J + 1];
         }
     }
     t->kb2 = 2.0 * t->kb;
@@ -433,6 +439,12 @@ void bs_tire_free(bs_tire *t)
 }
 
 const bs_tire_def *bs_tire_get_def(const bs_tire *t) { return &t->def; }
+
+void bs_tire_solve_counts(const bs_tire *t, long *profile_solves, long *flat_solves)
+{
+    *profile_solves = t->profile_solves;
+    *flat_solves = t->flat_solves;
+}
 
 static void flat_materialize(bs_tire *t);
 
@@ -1711,7 +1723,7 @@ static inline double flat_free(const bs_tire *t, const flat_row *r, int J, int J
 {
     const double rf = t->rf;
     double d1 = (rf - hJ) * r->fa;
-    *feasible = J + 1 > Jc || d1 >= rf - h / r[1].c;
+    *feasible = J + 1 > Jc || d1 >= rf - h / r->cp;
     return d1;
 }
 
@@ -1720,7 +1732,7 @@ static inline double flat_end_force(const bs_tire *t, const flat_row *r, int J, 
                                     double hJ, double d1)
 {
     const double rf = t->rf;
-    double inner = J == 0 ? d1 : rf - h / r[-1].c;
+    double inner = J == 0 ? d1 : rf - h / r->cm;
     return t->Kd * (rf - hJ) - t->kb * (inner + d1);
 }
 
@@ -1860,6 +1872,7 @@ bs_status bs_tire_solve_flat(bs_tire *t, double deflection, bs_tire_result *res,
 static inline __attribute__((always_inline)) bs_status
 flat_hub(bs_tire *t, double xh, double zh, double zflat, bs_tire_result *res, bs_error *err)
 {
+    t->flat_solves++;
     if (!(zh > zflat))
         return bs_error_set(err, BS_EBOTTOM,
                             "tyre bottomed out: the hub (x %.6g m, z %.6g m) is in the ground "
@@ -1891,6 +1904,7 @@ static __attribute__((noinline)) bs_status profile_solve(bs_tire *t, const bs_pr
     double zflat;
     if (bs_profile_flat_under_within(p, xh - rf, xh + rf, &zflat, &t->hint[0]))
         return flat_hub_out(t, xh, zh, zflat, res, err);
+    t->profile_solves++;
     double zmax = bs_profile_height_max_near(p, xh - rf, xh + rf, &t->hint[1], &t->hint[2]);
     /* the height under the hub is at most zmax, so well above zmax (beyond
      * any rounding of the two) the hub is clear without asking */
@@ -1954,11 +1968,6 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     if (!isfinite(xh) || !isfinite(zh))
         return bs_error_set(err, BS_ENUMERIC, "tyre: hub position is not finite (x %g, z %g)",
                             xh, zh);
-    if (t->hint_p != p) {
-        t->hint_p = p;
-        for (int k = 0; k < 5; k++)
-            t->hint[k] = SIZE_MAX;
-    }
     /* Most solves of a crossing have the whole tyre beyond an end of the
      * profile, on its level extension (bs_profile_flat_under_near's first
      * answers, without the call): decided here, the rest out of line. */
@@ -1967,6 +1976,11 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         return flat_hub(t, xh, zh, p->z_last, res, err);
     if (xh + rf < p->x_first)
         return flat_hub(t, xh, zh, p->z_first, res, err);
+    if (t->hint_p != p) { /* the searches' hints (only profile_solve searches) */
+        t->hint_p = p;
+        for (int k = 0; k < 5; k++)
+            t->hint[k] = SIZE_MAX;
+    }
     return profile_solve(t, p, xh, zh, res, err);
 }
 

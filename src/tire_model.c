@@ -7,6 +7,7 @@
 #include <strings.h>
 
 #include "profile_internal.h"
+#include "tire_internal.h"
 
 /* Tables of the cam shape, so a cam evaluation costs no pow() per segment. */
 #define CAM_PHI_N 4097    /* samples of phi(t) = (1 - t^c)^(1/c), t in [0, 1] */
@@ -17,7 +18,7 @@ struct bs_tire_model {
     bs_tire_def def;
     bs_tire *belt;       /* the belt workspace: the belt model, and F_flat for all */
     double kp;           /* N/m, linear point model (0: the curve) */
-    long profile_solves, flat_solves;
+    long profile_solves, flat_solves; /* point, disk, cam (the belt counts its own) */
     /* cam geometry */
     double contact_length; /* m, 2a, the contact length that scales the cams' shift */
     double ls;           /* m, half the distance between the cams: cam_shift * a */
@@ -255,12 +256,8 @@ bs_status bs_tire_model_force(bs_tire_model *m, const bs_profile *p, double x, d
 {
     if (m->kind != BS_TIRE_MODEL_BELT)
         return simple_force(m, p, x, z, res, err);
-    bs_status st = bs_tire_solve(m->belt, p, x, z, res, err);
-    if (res->flat)
-        m->flat_solves++;
-    else
-        m->profile_solves++;
-    return st;
+    /* a tail call: the tyre counts its solves (bs_tire_solve_counts) */
+    return bs_tire_solve(m->belt, p, x, z, res, err);
 }
 
 /* The point, disk and cam models. Out of line so that the belt's call
@@ -381,6 +378,10 @@ void bs_tire_model_reset(bs_tire_model *m)
 
 void bs_tire_model_counts(const bs_tire_model *m, long *belt_solves, long *flat_solves)
 {
+    if (m->kind == BS_TIRE_MODEL_BELT) {
+        bs_tire_solve_counts(m->belt, belt_solves, flat_solves);
+        return;
+    }
     *belt_solves = m->profile_solves;
     *flat_solves = m->flat_solves;
 }
