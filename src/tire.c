@@ -1972,16 +1972,20 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
      * profile, on its level extension (bs_profile_flat_under_near's first
      * answers, without the call): decided here, the rest out of line. */
     const double rf = t->rf;
-    if (xh - rf > p->x_last)
-        return flat_hub(t, xh, zh, p->z_last, res, err);
-    if (xh + rf < p->x_first)
-        return flat_hub(t, xh, zh, p->z_first, res, err);
-    if (t->hint_p != p) { /* the searches' hints (only profile_solve searches) */
-        t->hint_p = p;
-        for (int k = 0; k < 5; k++)
-            t->hint[k] = SIZE_MAX;
+    double zflat;
+    if (xh - rf > p->x_last) {
+        zflat = p->z_last;
+    } else if (xh + rf < p->x_first) {
+        zflat = p->z_first;
+    } else {
+        if (t->hint_p != p) { /* the searches' hints (only profile_solve searches) */
+            t->hint_p = p;
+            for (int k = 0; k < 5; k++)
+                t->hint[k] = SIZE_MAX;
+        }
+        return profile_solve(t, p, xh, zh, res, err);
     }
-    return profile_solve(t, p, xh, zh, res, err);
+    return flat_hub(t, xh, zh, zflat, res, err);
 }
 
 /* ------------------------------------------------------------ load mode */
