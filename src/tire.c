@@ -1740,7 +1740,7 @@ static inline double flat_end_force(const bs_tire *t, const flat_row *r, int J, 
  * but solved with the general path all the same. Out of line: it never
  * happens in a crossing. */
 static __attribute__((noinline)) bs_status flat_wide(bs_tire *t, double h, int Jc,
-                                                     bs_tire_result *res)
+                                                     bs_tire_result *res, int count)
 {
     const double rf = t->rf;
     memset(res, 0, sizeof *res);
@@ -1761,11 +1761,15 @@ static __attribute__((noinline)) bs_status flat_wide(bs_tire *t, double h, int J
     t->flat_warm_Jc = -1;
     solve_lcp(t, res, 0);
     rim_force(t, h, 0.0, -1.0, res);
+    if (count)
+        t->profile_solves++; /* as solve_lcp reports it: res->flat = 0 */
     return BS_OK;
 }
 
+/* The closed form at a deflection (design §7); count: counted in
+ * bs_tire_solve_counts (bs_tire_solve's, not bs_tire_solve_flat's). */
 static inline __attribute__((always_inline)) bs_status
-flat_solve(bs_tire *t, double deflection, bs_tire_result *res, bs_error *err)
+flat_solve(bs_tire *t, double deflection, bs_tire_result *res, bs_error *err, int count)
 {
     const double rf = t->rf;
     double h = rf - deflection;
@@ -1797,7 +1801,9 @@ flat_solve(bs_tire *t, double deflection, bs_tire_result *res, bs_error *err)
             Jc--;
     }
     if (Jc > t->flat_jmax)
-        return flat_wide(t, h, Jc, res);
+        return flat_wide(t, h, Jc, res, count);
+    if (count)
+        t->flat_solves++;
     int J = -1, passes = 0, cold = 1;
     double fz = 0.0, clen = 0.0;
     if (Jc >= 0) {
@@ -1865,21 +1871,20 @@ bs_status bs_tire_solve_flat(bs_tire *t, double deflection, bs_tire_result *res,
 {
     t->hx = 0.0;
     t->hz = t->rf - deflection;
-    return flat_solve(t, deflection, res, err);
+    return flat_solve(t, deflection, res, err, 0);
 }
 
 /* The hub at (xh, zh) over level ground at height zflat. */
 static inline __attribute__((always_inline)) bs_status
 flat_hub(bs_tire *t, double xh, double zh, double zflat, bs_tire_result *res, bs_error *err)
 {
-    t->flat_solves++;
     if (!(zh > zflat))
         return bs_error_set(err, BS_EBOTTOM,
                             "tyre bottomed out: the hub (x %.6g m, z %.6g m) is in the ground "
                             "(height %.6g m there)", xh, zh, zflat);
     t->hx = xh;
     t->hz = zh;
-    return flat_solve(t, t->rf - (zh - zflat), res, err);
+    return flat_solve(t, t->rf - (zh - zflat), res, err, 1);
 }
 
 /* flat_hub out of line, for profile_solve (inlined there it costs the
@@ -1904,7 +1909,6 @@ static __attribute__((noinline)) bs_status profile_solve(bs_tire *t, const bs_pr
     double zflat;
     if (bs_profile_flat_under_within(p, xh - rf, xh + rf, &zflat, &t->hint[0]))
         return flat_hub_out(t, xh, zh, zflat, res, err);
-    t->profile_solves++;
     double zmax = bs_profile_height_max_near(p, xh - rf, xh + rf, &t->hint[1], &t->hint[2]);
     /* the height under the hub is at most zmax, so well above zmax (beyond
      * any rounding of the two) the hub is clear without asking */
@@ -1959,6 +1963,7 @@ static __attribute__((noinline)) bs_status profile_solve(bs_tire *t, const bs_pr
         rim_force(t, INFINITY, 0, -1, res);
     if (!isfinite(res->fx) || !isfinite(res->fz))
         return bs_error_set(err, BS_ENUMERIC, "tyre: the hub force is not finite at x %g m", xh);
+    t->profile_solves++;
     return BS_OK;
 }
 

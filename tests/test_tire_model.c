@@ -248,6 +248,61 @@ static void test_cam_shift(void **state)
     bs_profile_free(p);
 }
 
+/* The solve counters (bs_tire_model_counts) count each model's solves by
+ * the result's flag: flat_solves the closed-form level-road answers
+ * (res.flat = 1), belt_solves the others. For the belt they are kept by the
+ * tyre itself; checked against the flags over hub positions beyond both
+ * ends of a polyline, over its plateau, on its slopes and, with 8 nodes at
+ * a deflection whose contact reaches the horizontal, a level-road solve
+ * the general path answers (res.flat = 0). bs_tire_model_static_height's
+ * flat-curve solves are not counted. */
+static void test_counts(void **state)
+{
+    (void)state;
+    const double x[] = {0.0, 0.2, 0.4, 1.6, 1.8, 2.0}, z[] = {0.0, 0.05, 0.06, 0.06, 0.05, 0.0};
+    bs_profile *p = bs_profile_create_polyline(x, z, 6, NULL);
+    assert_non_null(p);
+    const int nodes[] = {360, 8};
+    for (int ni = 0; ni < 2; ni++) {
+        for (int k = 0; k < BS_TIRE_MODEL_COUNT; k++) {
+            bs_tire_def td = bs_tire_def_default();
+            td.nodes = nodes[ni];
+            bs_tire_model *m = bs_tire_model_create(KINDS[k], &td, 0.0, 7651.8, NULL);
+            assert_non_null(m);
+            double zs;
+            assert_int_equal(bs_tire_model_static_height(m, p, -1.0, 7651.8, &zs, NULL), BS_OK);
+            long b0, f0, nflat = 0, nother = 0;
+            bs_tire_model_counts(m, &b0, &f0);
+            assert_true(b0 == 0 && f0 == 0);
+            /* hub x: before, on the first slope, over the plateau (reach
+             * inside it), on the second slope, after; then pressed 0.2 m
+             * deeper (onto the rim) */
+            const double xs[] = {-1.0, 0.1, 1.0, 1.9, 3.0, 3.0};
+            const double dz[] = {0.0, 0.05, 0.06, 0.05, 0.0, -0.2};
+            for (int i = 0; i < 6; i++) {
+                bs_tire_result r;
+                assert_int_equal(bs_tire_model_force(m, p, xs[i], zs + dz[i], &r, NULL), BS_OK);
+                if (r.flat)
+                    nflat++;
+                else
+                    nother++;
+            }
+            long b1, f1;
+            bs_tire_model_counts(m, &b1, &f1);
+            if (f1 - f0 != nflat || b1 - b0 != nother)
+                fail_msg("%s, %d nodes: counted %ld flat and %ld other solves, the results say "
+                         "%ld and %ld", bs_tire_model_name(KINDS[k]), nodes[ni], f1 - f0,
+                         b1 - b0, nflat, nother);
+            /* the belt: level road under the tyre at -1, 1 and 3 m; at 8
+             * nodes the deep press reaches the horizontal (J_c > N/4 - 2) */
+            if (KINDS[k] == BS_TIRE_MODEL_BELT)
+                assert_int_equal(nflat, nodes[ni] == 8 ? 3 : 4);
+            bs_tire_model_free(m);
+        }
+    }
+    bs_profile_free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -258,6 +313,7 @@ int main(void)
         cmocka_unit_test(test_short_cleat_point_harsher),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_cam_shift),
+        cmocka_unit_test(test_counts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
