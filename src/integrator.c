@@ -24,7 +24,7 @@ struct bs_integrator {
     long failed;    /* adaptive: steps rejected */
     long used;      /* steps counted against run.max_steps */
     double *k2, *k3, *k4, *yt;
-    double *y0, *yerr, *fout; /* adaptive: the state before a try, its error, f at its end */
+    double *y0, *yerr; /* adaptive: the state before a try, its error estimate */
 };
 
 static int rhs(double t, const double y[], double f[], void *params)
@@ -56,7 +56,7 @@ bs_integrator *bs_integrator_create(const bs_run_def *run, size_t n, bs_ode_fn f
     it->sys.params = it;
     it->step = gsl_odeiv2_step_alloc(T, n);
     it->con = gsl_odeiv2_control_y_new(run->abs_tol, run->rel_tol);
-    it->k2 = malloc(7 * n * sizeof *it->k2);
+    it->k2 = malloc(6 * n * sizeof *it->k2);
     if (!it->step || !it->con || !it->k2) {
         bs_integrator_free(it);
         return NULL;
@@ -67,7 +67,6 @@ bs_integrator *bs_integrator_create(const bs_run_def *run, size_t n, bs_ode_fn f
     it->yt = it->k4 + n;
     it->y0 = it->yt + n;
     it->yerr = it->y0 + n;
-    it->fout = it->yerr + n;
     return it;
 }
 
@@ -180,12 +179,15 @@ static int adaptive_step(bs_integrator *it, double *t, double t1, double y[], do
             it->h = h0;
             return GSL_FAILURE;
         }
-        st = it->fn(it->user, y, it->fout);
+        /* accepted: f (the try's first stage) is not needed again */
+        st = it->fn(it->user, y, f);
         if (st != GSL_SUCCESS) {
             memcpy(y, it->y0, n * sizeof y[0]);
             return st;
         }
-        memcpy(f, it->fout, n * sizeof f[0]);
+        *t = t_new;
+        if (final_step) /* the step to t1: its size is not carried on (as GSL) */
+            return GSL_SUCCESS;
         if (rmax < 0.5) {
             double r = 0.9 / pow(rmax, 1.0 / (it->ord + 1.0));
             if (r > 5.0)
@@ -194,9 +196,7 @@ static int adaptive_step(bs_integrator *it, double *t, double t1, double y[], do
                 r = 1.0;
             h0 *= r;
         }
-        if (!final_step)
-            it->h = h0;
-        *t = t_new;
+        it->h = h0;
         return GSL_SUCCESS;
     }
 }
