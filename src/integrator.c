@@ -309,15 +309,6 @@ void bs_sample_step_check(bs_sample_step *st, double kt, double z_mid, double fz
         st->interpolate = 0;
 }
 
-void bs_hermite_mid(size_t n, double h, const double y0[], const double f0[], const double y1[],
-                    const double f1[], double y[], double yd[])
-{
-    for (size_t k = 0; k < n; k++) {
-        y[k] = 0.5 * (y0[k] + y1[k]) + 0.125 * h * (f0[k] - f1[k]);
-        yd[k] = 1.5 * (y1[k] - y0[k]) / h - 0.25 * (f0[k] + f1[k]);
-    }
-}
-
 void bs_event_begin(const bs_event_log *log, bs_event_tracker *tk, bs_event_kind k, int site,
                     double t, double x)
 {

@@ -189,8 +189,14 @@ static inline void bs_sample_step_tire(const bs_sample_step *st, double t, doubl
 }
 
 /* The Hermite interpolant at mid-step: y (n values) and its derivative yd. */
-void bs_hermite_mid(size_t n, double h, const double y0[], const double f0[], const double y1[],
-                    const double f1[], double y[], double yd[]);
+static inline void bs_hermite_mid(size_t n, double h, const double y0[], const double f0[],
+                                  const double y1[], const double f1[], double y[], double yd[])
+{
+    for (size_t k = 0; k < n; k++) {
+        y[k] = 0.5 * (y0[k] + y1[k]) + 0.125 * h * (f0[k] - f1[k]);
+        yd[k] = 1.5 * (y1[k] - y0[k]) / h - 0.25 * (f0[k] + f1[k]);
+    }
+}
 
 /* The events of a run: starts, durations, the count dropped past max. */
 typedef struct bs_event_log {
