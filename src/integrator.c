@@ -131,6 +131,21 @@ static double error_ratio(const bs_integrator *it, const double y[], const doubl
     return rmax;
 }
 
+/* The try is undone (y back to the state before it) to be retried with
+ * the step h_new, if that is smaller than *h0 and moves t_ref by at least
+ * an ulp, as gsl_odeiv2_evolve_apply checks; returns 0 otherwise. *h0
+ * becomes h_new either way. */
+static int retry(bs_integrator *it, double *h0, double h_new, double t_ref, double y[])
+{
+    int ok = fabs(h_new) < fabs(*h0) && t_ref + h_new != t_ref;
+    *h0 = h_new;
+    if (!ok)
+        return 0;
+    memcpy(y, it->y0, it->n * sizeof y[0]);
+    it->failed++;
+    return 1;
+}
+
 /* One adaptive step from (*t, y, f = f(y)) toward t1: GSL's stepper, tried
  * and retried as gsl_odeiv2_evolve_apply does with GSL's standard step-size
  * control (accept at error ratio <= 1.1; shrink by 0.9 r^(-1/q), at most 5x;
@@ -152,13 +167,8 @@ static int adaptive_step(bs_integrator *it, double *t, double t1, double y[], do
         if (st == GSL_EFAULT || st == GSL_EBADFUNC)
             return st;
         if (st != GSL_SUCCESS) { /* the stepper could not take it: halve */
-            double h_old = h0;
-            h0 *= 0.5;
-            if (fabs(h0) < fabs(h_old) && t0 + h0 != t0) {
-                memcpy(y, it->y0, n * sizeof y[0]);
-                it->failed++;
+            if (retry(it, &h0, 0.5 * h0, t0, y))
                 continue;
-            }
             it->h = h0;
             return st;
         }
@@ -169,13 +179,8 @@ static int adaptive_step(bs_integrator *it, double *t, double t1, double y[], do
             double r = 0.9 / pow(rmax, 1.0 / it->ord);
             if (r < 0.2)
                 r = 0.2;
-            double h_old = h0;
-            h0 = r * h_old;
-            if (fabs(h0) < fabs(h_old) && t_new + h0 != t_new) {
-                memcpy(y, it->y0, n * sizeof y[0]);
-                it->failed++;
+            if (retry(it, &h0, r * h0, t_new, y))
                 continue;
-            }
             it->h = h0;
             return GSL_FAILURE;
         }

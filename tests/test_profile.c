@@ -582,27 +582,34 @@ static int brute_flat_under(const bs_profile *p, double xl, double xr, double *z
     return 1;
 }
 
-static void test_flat_under(void **state)
+/* Plateaus of 1..maxrun vertices at 0 or a random height, 5 mm apart,
+ * joined by slopes and by vertical faces, into x, z (n vertices); returns
+ * the x after the last. */
+static double plateaus(double *x, double *z, size_t n, double maxrun)
 {
-    (void)state;
-    /* plateaus of 1..30 vertices at 0 or a random height, 5 mm apart,
-     * joined by slopes and by vertical faces */
-    enum { N = 4000 };
-    static double x[N], z[N];
-    rng_seed(4242);
-    size_t n = 0;
+    size_t k = 0;
     double xc = 0.0;
-    while (n < N) {
-        size_t run = 1 + (size_t)rng_uniform(0, 30);
+    while (k < n) {
+        size_t run = 1 + (size_t)rng_uniform(0, maxrun);
         double h = rng_uniform(0, 1) < 0.5 ? 0.0 : rng_uniform(-0.05, 0.1);
-        for (size_t k = 0; k < run && n < N; k++) {
-            x[n] = xc;
-            z[n++] = h;
+        for (size_t i = 0; i < run && k < n; i++) {
+            x[k] = xc;
+            z[k++] = h;
             xc += 0.005;
         }
         if (rng_uniform(0, 1) < 0.3)
             xc -= 0.005; /* the next plateau starts at the same x: a face */
     }
+    return xc;
+}
+
+static void test_flat_under(void **state)
+{
+    (void)state;
+    enum { N = 4000 };
+    static double x[N], z[N];
+    rng_seed(4242);
+    double xc = plateaus(x, z, N, 30);
     bs_error err;
     bs_profile *p = bs_profile_create_polyline(x, z, N, &err);
     assert_non_null(p);
@@ -656,19 +663,7 @@ static void test_level_in_disk(void **state)
     enum { N = 600 };
     static double x[N], z[N];
     rng_seed(777);
-    size_t n = 0;
-    double xc = 0.0;
-    while (n < N) {
-        size_t run = 1 + (size_t)rng_uniform(0, 40);
-        double h = rng_uniform(0, 1) < 0.5 ? 0.0 : rng_uniform(-0.05, 0.1);
-        for (size_t k = 0; k < run && n < N; k++) {
-            x[n] = xc;
-            z[n++] = h;
-            xc += 0.005;
-        }
-        if (rng_uniform(0, 1) < 0.3)
-            xc -= 0.005; /* a face */
-    }
+    double xc = plateaus(x, z, N, 40);
     bs_error err;
     bs_profile *p = bs_profile_create_polyline(x, z, N, &err);
     assert_non_null(p);
