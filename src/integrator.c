@@ -276,10 +276,12 @@ void bs_sample_step_start(bs_sample_step *st, double t, const bs_tire_result *tr
     st->b = *tr;
 }
 
-/* The tyre on one level stretch, in contact, clear of the rim, loaded. */
+/* The tyre's window on one level stretch (flat == 1: not the level ground
+ * next to a bump, flat == 2, where the wheel may still ring from it), in
+ * contact, clear of the rim, loaded. */
 static int firm(const bs_tire_result *tr, double fz_min)
 {
-    return tr->flat && tr->contact_nodes > 0 && !tr->rim_contact && tr->fz > fz_min;
+    return tr->flat == 1 && tr->contact_nodes > 0 && !tr->rim_contact && tr->fz > fz_min;
 }
 
 void bs_sample_step_next(bs_sample_step *st, int allow, double fz_min, double z0, double t1,

@@ -1915,8 +1915,12 @@ static __attribute__((noinline)) bs_status profile_solve(bs_tire *t, const bs_pr
      * the level line under the hub (the bump within the window but not yet
      * within reach, on the road before or after it), the tyre is on flat
      * road and the closed form is its exact solution. */
-    if (bs_profile_level_in_disk_near(p, xh, zh, rf, &zflat, &t->hint[5]))
-        return flat_hub_out(t, xh, zh, zflat, res, err);
+    if (bs_profile_level_in_disk_near(p, xh, zh, rf, &zflat, &t->hint[5])) {
+        bs_status st = flat_hub_out(t, xh, zh, zflat, res, err);
+        if (st == BS_OK && res->flat == 1)
+            res->flat = 2; /* the closed form, with other ground in the window */
+        return st;
+    }
     double zmax = bs_profile_height_max_near(p, xh - rf, xh + rf, &t->hint[1], &t->hint[2]);
     /* the height under the hub is at most zmax, so well above zmax (beyond
      * any rounding of the two) the hub is clear without asking */

@@ -90,8 +90,9 @@ static void test_level_in_reach(void **state)
         if (!in_window)
             continue;
         assert_int_equal(rb.flat, 0);
-        flat += ra.flat;
-        general += !ra.flat;
+        assert_true(ra.flat == 0 || ra.flat == 2); /* 2: the closed form, the bump in the window */
+        flat += ra.flat == 2;
+        general += ra.flat == 0;
         assert_true(fabs(ra.fz - rb.fz) <= 1e-9 * (1 + fabs(rb.fz)));
         assert_true(fabs(ra.fx - rb.fx) <= 1e-9 * (1 + fabs(rb.fz)));
         assert_int_equal(ra.contact_nodes, rb.contact_nodes);

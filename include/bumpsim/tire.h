@@ -77,7 +77,10 @@ typedef struct bs_tire_result {
     double fx_rim, fz_rim; /* N, part of fx, fz from the bottoming spring (0 if none) */
     int iterations;        /* active-set iterations of this solve */
     int cold;              /* 1 if this solve ran (or fell back to) the cold algorithm */
-    int flat;              /* 1 if the ground under the tyre was one level stretch: closed-form path */
+    int flat;              /* the closed-form path: 1 if the ground under the tyre's window
+                              [x - r_f, x + r_f] was one level stretch, 2 if only the ground
+                              within r_f of the hub was (other ground in the window, out of
+                              reach); 0 the general path */
 } bs_tire_result;
 
 /* Solves the belt for the hub at (x_hub, z_hub) over profile p.
