@@ -31,9 +31,9 @@ struct bs_profile {
      * its closest-point test inside a segment whose ends' squared distances
      * to the hub differ by more. */
     double seg_len2_max;
-    /* m, x[0], x[n - 1], z[0], z[n - 1] again, one load each: the level
-     * test a tyre makes at every solve (bs_profile_flat_under_fast) mostly
-     * finds its window beyond an end. */
+    /* m, x[0], x[n - 1], z[0], z[n - 1] again, one load each: the tyre's
+     * level test at every solve (bs_tire_solve) mostly finds its reach
+     * beyond an end. */
     double x_first, x_last, z_first, z_last;
 };
 
@@ -56,23 +56,6 @@ int bs_profile_flat_under_near(const bs_profile *p, double xl, double xr, double
  * the ends. */
 int bs_profile_flat_under_within(const bs_profile *p, double xl, double xr, double *zg,
                                  size_t *hint);
-
-/* bs_profile_flat_under_near with its commonest answers inline: a window
- * wholly beyond either end is level at that end's height (as there), with
- * no call and no search. Most solves of a crossing are off the bump. */
-static inline int bs_profile_flat_under_fast(const bs_profile *p, double xl, double xr,
-                                             double *zg, size_t *hint)
-{
-    if (xl > p->x_last) {
-        *zg = p->z_last;
-        return 1;
-    }
-    if (xr < p->x_first) {
-        *zg = p->z_first;
-        return 1;
-    }
-    return bs_profile_flat_under_near(p, xl, xr, zg, hint);
-}
 
 /* 1 and *zg if [xl, xr] lies on one horizontal stretch (a level segment or
  * beyond an end) at height *zg; else 0. */
