@@ -217,7 +217,6 @@ struct bs_tire {
      * Over a contact run |j| <= J on flat ground, delta_j = rf - h / c_j, so
      * the force sums are prefix sums (flat_row). */
     int flat_jmax;       /* largest J the table holds (c_{J+1} > 0) */
-    int half;            /* n / 2, the widest candidate half-width */
     flat_row *frow;      /* frow[J], J = 0..flat_jmax */
     double kb2;          /* N/m, 2 kb */
     int flat_warm_J;     /* J of the last flat solve, -1 if none */
@@ -305,7 +304,6 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->flat_jmax = n / 4 - 2;
     if (t->flat_jmax < 0)
         t->flat_jmax = 0;
-    t->half = n / 2;
     t->frow = malloc((t->flat_jmax + 1) * sizeof *t->frow);
     if (!t->rtab || !t->jnode || !t->frow || !t->sn || !t->cs || !t->qpow || !t->omq || !t->om2 || !t->rqp || !t->rom2 || !t->rho || !t->cj || !t->cdelta || !t->cr ||
         !t->cg || !t->cd || !t->cact || !t->alist || !t->cprev || !t->cnext || !t->wstack ||
@@ -1897,10 +1895,10 @@ static __attribute__((noinline)) bs_status flat_hub_out(bs_tire *t, double xh, d
 }
 
 /* bs_tire_solve with the tyre's window [xh - rf, xh + rf] reaching onto
- * the profile (bs_tire_solve has tested the ends): level there (a
- * plateau) or not, then the walk and the
- * contact problem. Out of line so that bs_tire_solve's level-road path, most
- * of a crossing, saves none of the registers this one needs. */
+ * the profile (bs_tire_solve has tested the ends): level there (a plateau)
+ * or not, then the walk and the contact problem. Out of line so that
+ * bs_tire_solve's level-road path, most of a crossing, saves none of the
+ * registers this one needs. */
 static __attribute__((noinline)) bs_status profile_solve(bs_tire *t, const bs_profile *p,
                                                          double xh, double zh,
                                                          bs_tire_result *res, bs_error *err)
