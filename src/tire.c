@@ -158,6 +158,7 @@ struct bs_tire {
     double fscale;  /* K1 / (K1 + 2 kb (1 - cos dphi)): hub force per contact force */
     double *sn, *cs;   /* sin phi_i, cos phi_i, i = 0..n-1 */
     double *rtab;      /* cos, sin of signed ray j at rtab[2 (j + joff)], |j| <= joff */
+    double *rneg;      /* cos, -sin of the same rays (the walk's side tests as a comparison) */
     int joff;          /* n / 2 + 4 */
     int *jnode;        /* node of signed ray j at jnode[j + joff], |j| <= joff (node_of) */
     double *qpow;      /* q^k, k = 0..2n+2 */
@@ -166,13 +167,13 @@ struct bs_tire {
      * (list_free_inside): om2[p] = 1 - q^(2p), and reversed, rqp[s] = q^(n-s)
      * and rom2[s] = 1 - q^(2(n-s)), p, s = 0..n. */
     double *om2, *rqp, *rom2;
-    double *rho;       /* m, scratch: first-crossing distance per node (rf = none) */
+    double *rho;       /* m, scratch: rf minus the first-crossing distance per node, the
+                          largest delta (0 = none) */
 
     /* Candidates of the current solve, in increasing signed index j
      * (node i = j mod n); j in (-n/2 - 1, n/2 + 1). */
     int ncand;
     int *cj;            /* signed node index */
-    double *cr;         /* m, the walk's listed distances (fan) */
     double *cdelta;     /* m, delta */
     double *cg;         /* N, contact force (0 if free) */
     double *cd;         /* m, deflection at the candidate */
@@ -192,8 +193,9 @@ struct bs_tire {
     int *prev_list;
     int nprev;
     int warm;
-    int cact_stale;      /* cact not written by the last solve (warm_verify): fill_full
-                            rebuilds it from prev_list */
+    int cact_stale;      /* cact (and cj past cj[0]) not written by the last solve
+                            (warm_verify: consecutive rays from cj[0]): fill_full
+                            rebuilds them from prev_list */
 
     /* Flat road (design §2: the answer depends on the deflection alone).
      * Over a contact run |j| <= J on flat ground, delta_j = rf - h / c_j, so
@@ -261,11 +263,11 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->rho = malloc(n * sizeof *t->rho);
     t->joff = n / 2 + 4;
     t->rtab = malloc(2 * (2 * (size_t)t->joff + 1) * sizeof *t->rtab);
+    t->rneg = malloc(2 * (2 * (size_t)t->joff + 1) * sizeof *t->rneg);
     t->jnode = malloc((2 * (size_t)t->joff + 1) * sizeof *t->jnode);
     /* the walk lists its crossings in cj, cdelta: at most one per ray index */
     t->cj = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cj);
     t->cdelta = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cdelta);
-    t->cr = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cr);
     t->cg = malloc(n * sizeof *t->cg);
     t->cd = malloc(n * sizeof *t->cd);
     t->cact = malloc(n * sizeof *t->cact);
@@ -288,7 +290,7 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->fc0 = malloc((t->flat_jmax + 1) * sizeof *t->fc0);
     t->fp = malloc((t->flat_jmax + 1) * sizeof *t->fp);
     t->fq = malloc((t->flat_jmax + 1) * sizeof *t->fq);
-    if (!t->rtab || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->om2 || !t->rqp || !t->rom2 || !t->rho || !t->cj || !t->cdelta || !t->cr ||
+    if (!t->rtab || !t->rneg || !t->jnode || !t->fc0 || !t->fp || !t->fq ||!t->sn || !t->cs || !t->qpow || !t->omq || !t->om2 || !t->rqp || !t->rom2 || !t->rho || !t->cj || !t->cdelta ||
         !t->cg || !t->cd || !t->cact || !t->alist || !t->cprev || !t->cnext || !t->wstack ||
         !t->arc_end || !t->arc_far || !t->prev || !t->prev_list || !t->d ||
         !t->delta || !t->g || !t->contact || !t->wlist) {
@@ -300,7 +302,7 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
         double phi = t->dphi * i;
         t->sn[i] = sin(phi);
         t->cs[i] = cos(phi);
-        t->rho[i] = t->rf;
+        t->rho[i] = 0.0;
     }
     /* Exact zeros where symmetry says so keep F_x = 0 on flat road exact. */
     t->sn[0] = 0.0;
@@ -323,6 +325,8 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
         int i = ((j % n) + n) % n;
         t->rtab[2 * (j + t->joff)] = t->cs[i];
         t->rtab[2 * (j + t->joff) + 1] = t->sn[i];
+        t->rneg[2 * (j + t->joff)] = t->cs[i];
+        t->rneg[2 * (j + t->joff) + 1] = -t->sn[i];
         t->jnode[j + t->joff] = i;
     }
     t->fc0[0] = 1.0;
@@ -379,10 +383,10 @@ void bs_tire_free(bs_tire *t)
     free(t->rom2);
     free(t->rho);
     free(t->rtab);
+    free(t->rneg);
     free(t->jnode);
     free(t->cj);
     free(t->cdelta);
-    free(t->cr);
     free(t->cg);
     free(t->cd);
     free(t->cact);
@@ -827,12 +831,16 @@ typedef struct fan {
     int lj;           /* its ray bracket (ray_bracket) */
     /* The accepted crossings (0 < r < rf). While they come in increasing ray
      * index (mono), each ray is crossed once and they are listed in walk
-     * order: the ray in t->cj, the distance in t->cdelta (gather turns it
-     * into delta), nc of them, the last ray lastj. Otherwise (a ray crossed
-     * again, the walk turning back in angle) the smallest distance per node
+     * order: the ray in t->cj, delta = rf - r in t->cdelta, nc of them, the
+     * last ray lastj. Otherwise (a ray crossed again, the walk turning back
+     * in angle) the largest delta per node (that of the smallest distance)
      * is kept in t->rho over the rays jmin..jmax, and lastj = INT_MAX. */
     int mono, nc, lastj;
     int jmin, jmax;
+    /* A run's fast path lists consecutive rays storing only delta: their
+     * entries ha .. hb - 1 hold ray hbase + k, not yet written in t->cj
+     * (fan_settle writes them; a warm start that succeeds needs none). */
+    int ha, hb, hbase;
 } fan;
 
 /* sin(theta_p - theta_j) |p| for the point p = (x, z) relative to the hub and
@@ -869,33 +877,54 @@ static int ray_bracket_near(const bs_tire *t, double x, double z, int *hint)
     return *hint = ray_bracket(t, x, z);
 }
 
-/* The smallest distance per node in rho (the crossings out of order). */
-static inline void rho_keep(bs_tire *t, fan *f, int j, double r)
+/* Writes the rays of entries from .. nc - 1 (consecutive, nc - 1 is ray
+ * lastj) in cj. */
+static __attribute__((noinline)) void cj_fill(int *cj, int from, int nc, int lastj)
+{
+    const int base = lastj - (nc - 1);
+    for (int k = from; k < nc; k++)
+        cj[k] = base + k;
+}
+
+/* Writes the rays the runs left out of t->cj (fan: ha, hb). */
+static inline void fan_settle(bs_tire *t, fan *f)
+{
+    if (f->hb > f->ha) {
+        cj_fill(t->cj, f->ha, f->hb, f->hbase + f->hb - 1);
+        f->ha = f->hb = 0;
+    }
+}
+
+/* The largest delta = rf - r per node in rho (the crossings out of order):
+ * rf - r rounds monotonically in r, so this is rf - r of the smallest
+ * distance, as a minimum over the distances would give. */
+static inline void rho_keep(bs_tire *t, fan *f, int j, double dl)
 {
     int i = t->jnode[j + t->joff];
-    if (r < t->rho[i])
-        t->rho[i] = r;
+    if (dl > t->rho[i])
+        t->rho[i] = dl;
     if (j < f->jmin)
         f->jmin = j;
     if (j > f->jmax)
         f->jmax = j;
 }
 
-/* An accepted crossing (0 < r < rf) of ray j that does not continue the
- * list (j <= lastj): the listed crossings move to rho, and so do all later
- * ones. */
-static void fan_keep(bs_tire *t, fan *f, int j, double r)
+/* An accepted crossing (0 < r < rf, dl = rf - r) of ray j that does not
+ * continue the list (j <= lastj): the listed crossings move to rho, and so
+ * do all later ones. */
+static void fan_keep(bs_tire *t, fan *f, int j, double dl)
 {
+    fan_settle(t, f);
     if (f->mono) {
         f->mono = 0;
         f->lastj = INT_MAX;
         f->jmin = INT_MAX;
         f->jmax = INT_MIN;
         for (int k = 0; k < f->nc; k++)
-            rho_keep(t, f, t->cj[k], t->cr[k]);
+            rho_keep(t, f, t->cj[k], t->cdelta[k]);
         f->nc = 0;
     }
-    rho_keep(t, f, j, r);
+    rho_keep(t, f, j, dl);
 }
 
 /* Ray j meets the ground at distance r: keep the first crossing. */
@@ -905,12 +934,11 @@ static inline void ray_hit(bs_tire *t, fan *f, int j, double r)
         return;
     if (j > f->lastj) {
         t->cj[f->nc] = j;
-        t->cr[f->nc] = r;
         t->cdelta[f->nc] = t->rf - r;
         f->nc++;
         f->lastj = j;
     } else {
-        fan_keep(t, f, j, r);
+        fan_keep(t, f, j, t->rf - r);
     }
 }
 
@@ -997,7 +1025,7 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
          * ray_bracket finds the same change. */
         const double *rt = t->rtab + 2 * t->joff, rf = t->rf;
         int *cj = t->cj;
-        double *cr = t->cr, *cd = t->cdelta;
+        double *cd = t->cdelta;
         int nc = f->nc, lastj = f->lastj;
         const int jend = ray_bracket_near(t, vx, vz, &t->bhint[vx > 0 ? 2 : 1]);
         while (j < jend) {
@@ -1005,7 +1033,6 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
             double r = cpw / (rt[2 * j] * wx);
             if (r > 0 && r < rf) {
                 cj[nc] = j;
-                cr[nc] = r;
                 cd[nc] = rf - r;
                 nc++;
                 lastj = j;
@@ -1017,7 +1044,7 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
         /* ray_cross and ray_hit, the arrays in locals */
         const double *rt = t->rtab + 2 * t->joff, rf = t->rf;
         int *cj = t->cj;
-        double *cr = t->cr, *cd = t->cdelta;
+        double *cd = t->cdelta;
         int nc = f->nc, lastj = f->lastj;
         /* in pairs (v2d, as the run): the same values */
         const v2d w = {wx, wz}, v = {vx, vz};
@@ -1029,13 +1056,12 @@ static void fan_segment(bs_tire *t, fan *f, double px, double pz, double qx, dou
             if (r > 0 && r < rf) {
                 if (j > lastj) {
                     cj[nc] = j;
-                    cr[nc] = r;
                     cd[nc] = rf - r;
                     nc++;
                     lastj = j;
                 } else {
                     f->nc = nc;
-                    fan_keep(t, f, j, r);
+                    fan_keep(t, f, j, rf - r);
                     nc = f->nc;
                     lastj = f->lastj;
                 }
@@ -1099,6 +1125,241 @@ static __attribute__((noinline)) int fan_walk_down(bs_tire *t, fan *f, int j, v2
     return j;
 }
 
+/* The state of a run of fan_polyline between the calls of fan_run (below):
+ * the next vertex, the last two (relative to the hub), |q|^2, the closest
+ * distance so far and where (track), the ray bracket j of q, the list (nc
+ * entries, the last ray lastj, entries from cjn on not yet in t->cj: their
+ * rays are consecutive up to lastj), and the segment's w and cpw for
+ * fan_walk_up. */
+typedef struct fan_run_state {
+    const double *vk;
+    v2d vq, vp, w;
+    double pp, rmin2, cpw;
+    size_t best;
+    int j, nc, lastj, cjn;
+} fan_run_state;
+
+/* Walks the vertices of a run from st->vk while they stay inside the disk:
+ * the closest-point test and the ray walk, no clipping, no angle, no call
+ * (so the loop has the registers to itself). Returns 0 at a vertex outside
+ * the disk or at vend (st->vk there), else stops at the vertex st->vk whose
+ * rays leave the fast path: 1 for fan_walk_up (q passes ray j + 1, which
+ * does not continue the list or is refused), 2 for fan_walk_down (q is not
+ * past ray j); the caller casts them and calls again from the next vertex. */
+static inline __attribute__((always_inline)) int
+fan_run(const bs_tire *t, fan_run_state *st, const double *XZ, const double *vend, v2d hub,
+        double wskip, int track)
+{
+    const double rf = t->rf, rf2 = rf * rf;
+    /* rt[2 j] = cos, rt[2 j + 1] = -sin of ray j: the side test x c + z s >=
+     * 0 of a point (x, z) is the comparison x c >= z (-s) of the same
+     * products (the sign of a rounded sum is that of the exact one), and
+     * cross(e_j, w) = s wz + c wx is c wx - (-s) wz, the same sum */
+    const double *rt = t->rneg + 2 * t->joff;
+    double *cd = t->cdelta;
+    /* The list in pointers: rp at ray j + 1, dp at the next entry, lrp at
+     * ray lastj + 1 (NULL while lastj is INT_MIN, no entry yet, or INT_MAX,
+     * not mono). While rp == lrp every ray passed continues the list with
+     * the next ray and only its delta is stored. */
+    const double *rp = rt + 2 * st->j + 2;
+    double *dp = cd + st->nc;
+    const int lastj0 = st->lastj;
+    const double *lrp = lastj0 != INT_MIN && lastj0 != INT_MAX ? rt + 2 * lastj0 + 2 : NULL;
+    double rmin2 = st->rmin2, pp = st->pp;
+    size_t best = st->best;
+    v2d vq = st->vq, vp = st->vp, w = st->w;
+    double cpw = 0;
+    v2d r1 = v2d_load(rp); /* ray j + 1 (c, -s) */
+    const double *vk = st->vk;
+    int why = 0;
+    /* The run with (x, z) pairs in one register (v2d): each pair of
+     * products is rounded as the scalar products are, and each sum of two
+     * is the same sum, so every value is the scalar one bit for bit. */
+    for (; vk != vend; vk += 2) {
+        vp = vq;
+        vq = v2d_load(vk) - hub;
+        const v2d q2v = vq * vq;
+        double qq = q2v[0] + q2v[1];
+        if (!(qq <= rf2))
+            break;
+        w = vq - vp;
+        /* closest point: q, or inside the segment (p was seen already) */
+        if (track) {
+            if (qq < rmin2) {
+                rmin2 = qq;
+                best = (size_t)(vk - XZ);
+            }
+        } else {
+            rmin2 = rmin2 < qq ? rmin2 : qq; /* the same: qq is not NaN */
+        }
+        /* inside the segment only if -ww < p.w < 0, so (qq - pp = 2 p.w
+         * + ww) only if |qq - pp| < ww <= wskip */
+        if (fabs(qq - pp) < wskip) {
+            const v2d pwv = vp * w;
+            double pw = pwv[0] + pwv[1];
+            if (pw < 0) {
+                const v2d wwv = w * w;
+                double ww = wwv[0] + wwv[1];
+                if (pw > -ww) {
+                    double num = pp * ww - pw * pw;
+                    if (num < rmin2 * ww) {
+                        rmin2 = num / ww;
+                        if (track)
+                            best = (size_t)(vk - XZ) - 1;
+                    }
+                }
+            }
+        }
+        pp = qq;
+        v2d dvv = vq * r1;
+        if (dvv[0] >= dvv[1]) { /* q . (c, s) >= 0: q passes ray j + 1 */
+            /* cpw = px wz - pz wx */
+            const v2d cp = vp * (v2d){w[1], w[0]};
+            cpw = cp[0] - cp[1];
+            if (rp != lrp) {
+                why = 1;
+                break;
+            }
+            /* every ray passed continues the list (ray_hit, inline); a
+             * refused crossing leaves this path (fan_walk_up casts that
+             * ray again, refuses it again and goes on) */
+            for (;;) {
+                /* cross(e_j, w) = s wz + c wx, with r1 = (c, -s) */
+                const v2d ce = w * r1;
+                const double r = cpw / (ce[0] - ce[1]);
+                if (!(r > 0 && r < rf)) {
+                    why = 1;
+                    break;
+                }
+                *dp++ = rf - r;
+                rp += 2;
+                r1 = v2d_load(rp);
+                dvv = vq * r1;
+                if (!(dvv[0] >= dvv[1]))
+                    break;
+            }
+            lrp = rp;
+            if (why)
+                break;
+        } else {
+            const v2d d0 = vq * v2d_load(rp - 2); /* q . (c, s) <= 0 for ray j */
+            if (d0[0] <= d0[1]) {
+                why = 2;
+                break;
+            }
+        }
+    }
+    st->vk = vk;
+    st->vq = vq;
+    st->vp = vp;
+    st->w = w;
+    st->cpw = cpw;
+    st->pp = pp;
+    st->rmin2 = rmin2;
+    st->best = best;
+    st->j = (int)((rp - rt) / 2) - 1;
+    st->nc = (int)(dp - cd);
+    if (lrp)
+        st->lastj = (int)((lrp - rt) / 2) - 1;
+    return why;
+}
+
+static __attribute__((noinline)) int fan_run0(const bs_tire *t, fan_run_state *st,
+                                              const double *XZ, const double *vend, v2d hub,
+                                              double wskip)
+{
+    return fan_run(t, st, XZ, vend, hub, wskip, 0);
+}
+
+static __attribute__((noinline)) int fan_run1(const bs_tire *t, fan_run_state *st,
+                                              const double *XZ, const double *vend, v2d hub,
+                                              double wskip)
+{
+    return fan_run(t, st, XZ, vend, hub, wskip, 1);
+}
+
+/* A run of fan_polyline: q = (qx, qz) (relative to the hub), the end of
+ * segment k - 1, is inside the disk with its bracket in f->lj; walks the
+ * segments from k on while their ends stay inside (fan_run, and
+ * fan_walk_up and fan_walk_down where it leaves its fast path). Returns the
+ * index k of the vertex after the last one looked at and sets pq to the
+ * last segment's ends (p, q): q is outside the disk if k <= k1 (the segment
+ * leaving it). */
+static inline __attribute__((always_inline)) size_t
+fan_run_all(bs_tire *t, fan *f, const double *X, const double *Z, const double *XZ,
+            double wskip, size_t k, size_t k1, double xh, double zh, double qx, double qz,
+            double *pq, int track)
+{
+    fan_settle(t, f); /* one gap in cj at a time */
+    const v2d hub = {xh, zh};
+    fan_run_state st;
+    st.vk = XZ + 2 * (k + 1); /* segment k from vertex k to vertex k + 1 */
+    st.vq = st.vp = (v2d){qx, qz};
+    st.w = (v2d){0, 0};
+    st.pp = qx * qx + qz * qz;
+    st.rmin2 = f->rmin2;
+    /* the closest point found in this run: 2 v for vertex v, 2 k + 1
+     * inside segment k (its coordinates worked out after the run, by the
+     * same expressions); kept only if track (f->cx, f->cz are otherwise
+     * left stale by the run: only rmin2 is kept) */
+    st.best = SIZE_MAX;
+    st.j = f->lj;
+    st.nc = st.cjn = f->nc;
+    st.lastj = f->lastj;
+    const double *const vend = XZ + 2 * (k1 + 1);
+    int why;
+    while ((why = track ? fan_run1(t, &st, XZ, vend, hub, wskip)
+                        : fan_run0(t, &st, XZ, vend, hub, wskip)) != 0) {
+        cj_fill(t->cj, st.cjn, st.nc, st.lastj);
+        f->nc = st.nc;
+        f->lastj = st.lastj;
+        st.j = why == 1 ? fan_walk_up(t, f, st.j, st.cpw, st.w, st.vq)
+                        : fan_walk_down(t, f, st.j, st.vp, st.vq);
+        st.nc = st.cjn = f->nc;
+        st.lastj = f->lastj;
+        st.vk += 2;
+    }
+    const int nc = st.nc, lastj = st.lastj;
+    if (nc > st.cjn) {
+        f->ha = st.cjn;
+        f->hb = nc;
+        f->hbase = lastj - (nc - 1);
+    }
+    k = (size_t)(st.vk - XZ) / 2 - 1;
+    const double px = st.vp[0], pz = st.vp[1];
+    qx = st.vq[0];
+    qz = st.vq[1];
+    pq[0] = px;
+    pq[1] = pz;
+    pq[2] = qx;
+    pq[3] = qz;
+    f->rmin2 = st.rmin2;
+    const size_t best = st.best;
+    if (track && best != SIZE_MAX) {
+        const size_t v = best / 2;
+        if (best % 2 == 0) {
+            f->cx = X[v] - xh;
+            f->cz = Z[v] - zh;
+        } else {
+            double ax = X[v] - xh, az = Z[v] - zh;
+            double wx = (X[v + 1] - xh) - ax, wz = (Z[v + 1] - zh) - az;
+            double ww = wx * wx + wz * wz, pw = ax * wx + az * wz;
+            double sc = -pw / ww;
+            f->cx = ax + sc * wx;
+            f->cz = az + sc * wz;
+        }
+    }
+    f->nc = nc;
+    f->lastj = lastj;
+    f->lj = st.j;
+    /* the point whose bracket j is: q, or p if the run stopped at a q
+     * outside the disk */
+    f->lx = k < k1 ? px : qx;
+    f->lz = k < k1 ? pz : qz;
+    return k;
+}
+
+
 /* Segments k0 .. k1 - 1 of the polyline (X, Z; XZ the same as pairs), the
  * hub at (xh, zh). A run
  * of segments inside the disk, continuing one another, takes the short path:
@@ -1115,9 +1376,6 @@ fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double 
      * place of (rf + |w|)^2; the margin 1e-12 (rf^2 + ww) covers that many
      * times over, so the test skips only segments the exact one would. */
     const double wskip = len2_max + 1e-12 * (rf2 + len2_max);
-    const double *rt = t->rtab + 2 * t->joff; /* rt[2 j] = cos, rt[2 j + 1] = sin of ray j */
-    int *cj = t->cj;
-    double *cr = t->cr, *cd = t->cdelta;
     size_t k = k0;
     while (k < k1) {
         double px = X[k] - xh, pz = Z[k] - zh;
@@ -1136,130 +1394,12 @@ fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double 
         }
         fan_segment(t, f, px, pz, qx, qz);
         /* q is inside the disk with its bracket in f->lj: run on */
-        double rmin2 = f->rmin2;
-        /* the closest point found in this run: 2 v for vertex v, 2 k + 1
-         * inside segment k (its coordinates worked out after the run, by
-         * the same expressions); kept only if track (f->cx, f->cz are
-         * otherwise left stale by the run: only rmin2 is kept) */
-        size_t best = SIZE_MAX;
-        int j = f->lj, nc = f->nc, lastj = f->lastj;
-        double pp = qx * qx + qz * qz;
-        /* The run with (x, z) pairs in one register (v2d): each pair of
-         * products is rounded as the scalar products are, and each sum of
-         * two is the same sum, so every value is the scalar one bit for bit. */
-        const v2d hub = {xh, zh};
-        v2d vq = {qx, qz}, vp = vq;
-        /* ray j + 1 (c, s), reloaded when j moves */
-        v2d r1 = v2d_load(rt + 2 * j + 2);
-        /* segment k from vertex k to vertex k + 1 at vk = XZ + 2 (k + 1) */
-        const double *vk = XZ + 2 * (k + 1), *const vend = XZ + 2 * (k1 + 1);
-        for (; vk != vend; vk += 2) {
-            vp = vq;
-            vq = v2d_load(vk) - hub;
-            const v2d q2v = vq * vq;
-            double qq = q2v[0] + q2v[1];
-            if (!(qq <= rf2))
-                break;
-            const v2d w = vq - vp;
-            /* closest point: q, or inside the segment (p was seen already) */
-            if (track) {
-                if (qq < rmin2) {
-                    rmin2 = qq;
-                    best = (size_t)(vk - XZ);
-                }
-            } else {
-                rmin2 = rmin2 < qq ? rmin2 : qq; /* the same: qq is not NaN */
-            }
-            /* inside the segment only if -ww < p.w < 0, so (qq - pp = 2 p.w
-             * + ww) only if |qq - pp| < ww <= wskip */
-            if (fabs(qq - pp) < wskip) {
-                const v2d pwv = vp * w;
-                double pw = pwv[0] + pwv[1];
-                if (pw < 0) {
-                    const v2d wwv = w * w;
-                    double ww = wwv[0] + wwv[1];
-                    if (pw > -ww) {
-                        double num = pp * ww - pw * pw;
-                        if (num < rmin2 * ww) {
-                            rmin2 = num / ww;
-                            if (track)
-                                best = (size_t)(vk - XZ) - 1;
-                        }
-                    }
-                }
-            }
-            pp = qq;
-            v2d dvv = vq * r1;
-            double dv = dvv[0] + dvv[1];
-            if (dv >= 0) {
-                /* cpw = px wz - pz wx */
-                const v2d cp = vp * (v2d){w[1], w[0]};
-                const double cpw = cp[0] - cp[1];
-                if (j >= lastj) {
-                    /* every ray passed continues the list (ray_hit, inline) */
-                    do {
-                        j++;
-                        /* cross(e_j, w) = s wz + c wx, with r1 = (c, s) of ray j */
-                        const v2d ce = w * r1;
-                        double r = cpw / (ce[1] + ce[0]);
-                        if (r > 0 && r < rf) {
-                            cj[nc] = j;
-                            cr[nc] = r;
-                            cd[nc] = rf - r;
-                            nc++;
-                            lastj = j;
-                        }
-                        r1 = v2d_load(rt + 2 * j + 2);
-                        dvv = vq * r1;
-                    } while (dvv[0] + dvv[1] >= 0);
-                } else {
-                    f->nc = nc;
-                    f->lastj = lastj;
-                    j = fan_walk_up(t, f, j, cpw, w, vq);
-                    nc = f->nc;
-                    lastj = f->lastj;
-                    r1 = v2d_load(rt + 2 * j + 2);
-                }
-            } else {
-                const v2d r0 = v2d_load(rt + 2 * j);
-                const v2d d0 = vq * r0;
-                if (d0[0] + d0[1] <= 0) {
-                    f->nc = nc;
-                    f->lastj = lastj;
-                    j = fan_walk_down(t, f, j, vp, vq);
-                    nc = f->nc;
-                    lastj = f->lastj;
-                    r1 = v2d_load(rt + 2 * j + 2);
-                }
-            }
-        }
-        k = (size_t)(vk - XZ) / 2 - 1;
-        px = vp[0];
-        pz = vp[1];
-        qx = vq[0];
-        qz = vq[1];
-        f->rmin2 = rmin2;
-        if (track && best != SIZE_MAX) {
-            const size_t v = best / 2;
-            if (best % 2 == 0) {
-                f->cx = X[v] - xh;
-                f->cz = Z[v] - zh;
-            } else {
-                double ax = X[v] - xh, az = Z[v] - zh;
-                double wx = (X[v + 1] - xh) - ax, wz = (Z[v + 1] - zh) - az;
-                double ww = wx * wx + wz * wz, pw = ax * wx + az * wz;
-                double sc = -pw / ww;
-                f->cx = ax + sc * wx;
-                f->cz = az + sc * wz;
-            }
-        }
-        f->nc = nc;
-        f->lastj = lastj;
-        f->lj = j;
-        /* the point whose bracket j is: q, or p if the run stopped at a q
-         * outside the disk */
-        f->lx = k < k1 ? px : qx;
-        f->lz = k < k1 ? pz : qz;
+        double pq[4];
+        k = fan_run_all(t, f, X, Z, XZ, wskip, k, k1, xh, zh, qx, qz, pq, track);
+        px = pq[0];
+        pz = pq[1];
+        qx = pq[2];
+        qz = pq[3];
         if (k < k1) {
             /* the segment (p, q) leaving the disk */
             fan_segment(t, f, px, pz, qx, qz);
@@ -1286,8 +1426,7 @@ static inline __attribute__((always_inline)) void fan_walk(bs_tire *t, const bs_
 }
 
 /* The candidates of the walk, in increasing signed index j: from the list
- * (its distances turned into delta = rf - rho) or from rho over [jmin,
- * jmax] (reset there); the warm-started contact nodes among them are
+ * or from rho over [jmin, jmax] (reset there); the warm-started contact nodes among them are
  * linked (link_contacts). */
 /* Links candidate k, warm-started in contact, after the last one linked
  * (as link_contacts would); *na counts them. */
@@ -1304,7 +1443,6 @@ static inline void link_warm(int k, int *cnext, int *cprev, int *first, int *las
 
 static void gather(bs_tire *t, fan *f)
 {
-    const double rf = t->rf;
     const int n = t->n;
     /* the arrays in locals: the byte stores to cact would otherwise make
      * the compiler read every pointer of t again */
@@ -1317,7 +1455,7 @@ static void gather(bs_tire *t, fan *f)
     int nc = f->nc;
     prev_mark(t, 1);
     if (f->mono && nc > 0 && cj[nc - 1] - cj[0] >= n) /* cannot happen without a hub in the ground */
-        fan_keep(t, f, cj[0], t->cr[0]); /* to rho, as out of order */
+        fan_keep(t, f, cj[0], cdelta[0]); /* to rho, as out of order */
     if (f->mono) {
         for (int k = 0; k < nc; k++) {
             int i = jnode[cj[k]];
@@ -1333,16 +1471,16 @@ static void gather(bs_tire *t, fan *f)
             j1 = j0 + n - 1;
         for (int j = j0; j <= j1; j++) {
             int i = jnode[j];
-            double r = rho[i];
-            if (r < rf) {
+            double dl = rho[i];
+            if (dl > 0) {
                 cj[nc] = j;
-                cdelta[nc] = rf - r;
+                cdelta[nc] = dl;
                 unsigned char a = prev[i]; /* warm start */
                 cact[nc] = a;
                 if (a)
                     link_warm(nc, cnext, cprev, &first, &last, &na);
                 nc++;
-                rho[i] = rf;
+                rho[i] = 0.0;
             }
         }
     }
@@ -1552,7 +1690,8 @@ static int warm_solve(bs_tire *t, const fan *f, bs_tire_result *res)
 {
     const int nc = f->nc, n = t->n;
     const int *cj = t->cj;
-    if (!f->mono || nc == 0 || !t->warm || t->nprev == 0 || cj[nc - 1] - cj[0] != nc - 1)
+    /* the list's last ray is lastj (cj itself may not hold it yet: fan_settle) */
+    if (!f->mono || nc == 0 || !t->warm || t->nprev == 0 || f->lastj - cj[0] != nc - 1)
         return 0;
     /* the previous contact nodes among the candidates: positions, in order */
     const int j0 = cj[0], np = t->nprev;
@@ -1696,7 +1835,7 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         flat_materialize(t); /* its contact set warm-starts this solve */
     const double *X = p->x;
     const size_t n = p->n;
-    fan f = {INFINITY, 0, 0, NAN, NAN, 0, 1, 0, INT_MIN, INT_MAX, INT_MIN};
+    fan f = {INFINITY, 0, 0, NAN, NAN, 0, 1, 0, INT_MIN, INT_MAX, INT_MIN, 0, 0, 0};
     double xl = xh - rf, xr = xh + rf;
     /* Narrow the window: ground no higher than zmax enters the disk only
      * within sqrt(rf^2 - (zh - zmax)^2) of the hub. */
@@ -1717,15 +1856,17 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
         /* rim contact: its direction needs the closest point, which the
          * walk above kept only outside runs. The same walk again, keeping
          * it: every crossing, distance and decision comes out the same
-         * (the listed ones overwritten by themselves, rho's minima taken
+         * (the listed ones overwritten by themselves, rho's maxima taken
          * again over the same values). */
-        fan f1 = {INFINITY, 0, 0, NAN, NAN, 0, 1, 0, INT_MIN, INT_MAX, INT_MIN};
+        fan f1 = {INFINITY, 0, 0, NAN, NAN, 0, 1, 0, INT_MIN, INT_MAX, INT_MIN, 0, 0, 0};
         fan_walk(t, p, &f1, xh, zh, xl, xr, k0, k1, 1);
         f = f1;
     }
     t->hx = xh;
     t->hz = zh;
     int w = warm_solve(t, &f, res);
+    if (w != 1)
+        fan_settle(t, &f);
     if (w == 0)
         gather(t, &f);
     if (w != 1)
@@ -1995,6 +2136,8 @@ static void fill_full(bs_tire *t)
     if (t->flat_pending)
         flat_materialize(t);
     if (t->cact_stale) { /* warm_verify: consecutive candidates, prev_list the contact set */
+        for (int k = 1; k < t->ncand; k++) /* the walk may have left them out (fan_settle) */
+            t->cj[k] = t->cj[0] + k;
         memset(t->cact, 0, t->ncand);
         for (int a = 0; a < t->nprev; a++)
             t->cact[t->prev_list[a] - t->cj[0]] = 1;
