@@ -188,10 +188,12 @@ struct bs_tire {
 
     /* Warm start: the contact nodes of the previous solve, their signed
      * indices j in increasing order (prev_list, nprev of them); prev is
-     * scratch, zero between solves (prev_mark). */
+     * scratch, zero between solves (prev_mark). prev_run: the set is the
+     * run prev_list[0] + a and only its ends are written (prev_settle). */
     unsigned char *prev;
     int *prev_list;
     int nprev;
+    int prev_run;
     int warm;
     int cact_stale;      /* cact (and cj past cj[0]) not written by the last solve
                             (warm_verify: consecutive rays from cj[0]): fill_full
@@ -262,8 +264,9 @@ bs_tire *bs_tire_create(const bs_tire_def *def, bs_error *err)
     t->rom2 = malloc(((size_t)n + 1) * sizeof *t->rom2);
     t->rho = malloc(n * sizeof *t->rho);
     t->joff = n / 2 + 4;
-    t->rtab = malloc(2 * (2 * (size_t)t->joff + 1) * sizeof *t->rtab);
-    t->rneg = malloc(2 * (2 * (size_t)t->joff + 1) * sizeof *t->rneg);
+    /* 16-byte aligned (v2d_load_a): a whole number of pairs */
+    t->rtab = aligned_alloc(16, 2 * (2 * (size_t)t->joff + 1) * sizeof *t->rtab);
+    t->rneg = aligned_alloc(16, 2 * (2 * (size_t)t->joff + 1) * sizeof *t->rneg);
     t->jnode = malloc((2 * (size_t)t->joff + 1) * sizeof *t->jnode);
     /* the walk lists its crossings in cj, cdelta: at most one per ray index */
     t->cj = malloc((2 * (size_t)t->joff + 1) * sizeof *t->cj);
@@ -436,12 +439,37 @@ static inline int node_of(const bs_tire *t, int j)
     return j < 0 ? j + t->n : (j >= t->n ? j - t->n : j);
 }
 
+/* Writes prev_list in full where warm_verify wrote only a run's ends. */
+static inline void prev_settle(bs_tire *t)
+{
+    if (t->prev_run) {
+        for (int a = 1; a < t->nprev - 1; a++)
+            t->prev_list[a] = t->prev_list[0] + a;
+        t->prev_run = 0;
+    }
+}
+
 /* Flags the previous contact nodes in prev (v = 1) or clears them (v = 0). */
 static void prev_mark(bs_tire *t, unsigned char v)
 {
+    prev_settle(t);
     const int *jnode = t->jnode + t->joff;
     for (int k = 0; k < t->nprev; k++)
         t->prev[jnode[t->prev_list[k]]] = v;
+}
+
+/* The square root of v >= 0 (or NaN), correctly rounded as sqrt: on SSE2
+ * the one instruction, without the errno branch that -fmath-errno puts
+ * around sqrt. */
+static inline double sqrt_nn(double v)
+{
+#if defined(__SSE2__) && defined(__GNUC__)
+    double r;
+    __asm__("sqrtsd %1, %0" : "=x"(r) : "x"(v));
+    return r;
+#else
+    return sqrt(v);
+#endif
 }
 
 static inline int floor_int(double v)
@@ -773,7 +801,7 @@ static void solve_lcp(bs_tire *t, bs_tire_result *res, int linked)
             double r = rf - cdelta[k];
             double x = r * sn[i], z = -r * cs[i];
             if (kprev == k - 1 && cj[k] == cj[k - 1] + 1)
-                clen += sqrt((x - px) * (x - px) + (z - pz) * (z - pz));
+                clen += sqrt_nn((x - px) * (x - px) + (z - pz) * (z - pz));
             else
                 clen += r * dphi; /* a new patch: one node spacing */
             kprev = k;
@@ -783,6 +811,7 @@ static void solve_lcp(bs_tire *t, bs_tire_result *res, int linked)
         } while (k != afirst);
     }
     t->nprev = nprev;
+    t->prev_run = 0;
     res->fx = -t->fscale * sx;
     res->fz = t->fscale * sz;
     res->contact_nodes = t->na;
@@ -817,10 +846,29 @@ static inline double atan2_fast(double y, double x)
 typedef double v2d __attribute__((vector_size(16)));
 typedef long long v2l __attribute__((vector_size(16))); /* a v2d comparison: -1 true, 0 false */
 
+/* Bit 0 set if lane 0 of a comparison is true, bit 1 if lane 1 is. */
+static inline int v2l_mask(v2l c)
+{
+#if defined(__SSE2__) && defined(__GNUC__)
+    return __builtin_ia32_movmskpd((v2d)c);
+#else
+    return (c[0] ? 1 : 0) | (c[1] ? 2 : 0);
+#endif
+}
+
 static inline v2d v2d_load(const double *a)
 {
     v2d v;
     memcpy(&v, a, sizeof v);
+    return v;
+}
+
+/* The same from a 16-byte aligned address (a pair of the ray tables, which
+ * are allocated so), which the compiler may fold into the operation. */
+static inline v2d v2d_load_a(const double *a)
+{
+    v2d v;
+    memcpy(&v, __builtin_assume_aligned(a, 16), sizeof v);
     return v;
 }
 
@@ -1242,7 +1290,7 @@ fan_run(const bs_tire *t, fan_run_state *st, const double *XZ, const double *ven
             if (why)
                 break;
         } else {
-            const v2d d0 = vq * v2d_load(rp - 2); /* q . (c, s) <= 0 for ray j */
+            const v2d d0 = vq * v2d_load_a(rp - 2); /* q . (c, s) <= 0 for ray j */
             if (d0[0] <= d0[1]) {
                 why = 2;
                 break;
@@ -1541,18 +1589,18 @@ static int list_free_inside(const bs_tire *t, int k, int kn)
     const int fend = kn > k ? kn : nc;
     int f = k + 1;
     for (; f + 1 < fend; f += 2) {
-        const v2l in = FREE_DK2(f - k) < v2d_load(cdelta + f);
-        if (in[0] | in[1])
-            return in[0] ? f : f + 1;
+        const int in = v2l_mask(FREE_DK2(f - k) < v2d_load(cdelta + f));
+        if (in)
+            return in & 1 ? f : f + 1;
     }
     if (f < fend && FREE_DK(f - k) < cdelta[f])
         return f;
     if (kn <= k) {
         /* nearest to kn first: the pairs (f - 1, f) going down */
         for (f = kn - 1; f >= 1; f -= 2) {
-            const v2l in = FREE_DK2(f - 1 - k + n) < v2d_load(cdelta + f - 1);
-            if (in[0] | in[1])
-                return in[1] ? f : f - 1;
+            const int in = v2l_mask(FREE_DK2(f - 1 - k + n) < v2d_load(cdelta + f - 1));
+            if (in)
+                return in & 2 ? f : f - 1;
         }
         if (f == 0 && FREE_DK(n - k) < cdelta[0])
             return 0;
@@ -1595,7 +1643,7 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
         double r_ = rf - cdelta[k];                                                               \
         double x_ = r_ * s_, z_ = -r_ * c_;                                                       \
         if (kprev == (k) - 1)                                                                     \
-            clen += sqrt((x_ - px) * (x_ - px) + (z_ - pz) * (z_ - pz));                          \
+            clen += sqrt_nn((x_ - px) * (x_ - px) + (z_ - pz) * (z_ - pz));                       \
         else                                                                                      \
             clen += r_ * dphi; /* a new patch: one node spacing */                                \
         kprev = (k);                                                                              \
@@ -1628,11 +1676,11 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
                 if (g < 0)
                     return 0;
                 cg[k] = g;
-                const v2d cs = v2d_load(rt + 2 * (j0 + k));
+                const v2d cs = v2d_load_a(rt + 2 * (j0 + k));
                 scx += g * cs;
                 const v2d nx = (rf - da) * cs;
                 const v2d dd = (nx - pnx) * (nx - pnx);
-                clen += sqrt(dd[1] + dd[0]);
+                clen += sqrt_nn(dd[1] + dd[0]);
                 pnx = nx;
                 dl = da;
                 da = dr;
@@ -1661,12 +1709,15 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
     }
 #undef WARM_SUM
     int *prev_list = t->prev_list;
-    if (A)
+    if (A) {
         for (int a = 0; a < na; a++)
             prev_list[a] = j0 + A[a];
-    else
-        for (int a = 0; a < na; a++)
-            prev_list[a] = j0 + k0 + a;
+        t->prev_run = 0;
+    } else {
+        prev_list[0] = j0 + k0; /* the rest by prev_settle when asked for */
+        prev_list[na - 1] = j0 + k0 + na - 1;
+        t->prev_run = 1;
+    }
     t->nprev = na;
     t->na = na;
     t->afirst = k0;
@@ -1851,7 +1902,7 @@ bs_status bs_tire_solve(bs_tire *t, const bs_profile *p, double xh, double zh,
     if (k1 > n - 1)
         k1 = n - 1;
     fan_walk(t, p, &f, xh, zh, xl, xr, k0, k1, 0);
-    double rmin = sqrt(f.rmin2);
+    double rmin = sqrt_nn(f.rmin2);
     if (rmin > 0 && isfinite(rmin) && rmin < t->def.rim_radius) {
         /* rim contact: its direction needs the closest point, which the
          * walk above kept only outside runs. The same walk again, keeping
@@ -1898,6 +1949,7 @@ static void flat_materialize(bs_tire *t)
     t->ncand = nc;
     active_pass(t, 1);
     t->nprev = 0;
+    t->prev_run = 0;
     for (int k = 0; k < nc; k++)
         if (t->cact[k])
             t->prev_list[t->nprev++] = t->cj[k];
@@ -2139,6 +2191,7 @@ static void fill_full(bs_tire *t)
         for (int k = 1; k < t->ncand; k++) /* the walk may have left them out (fan_settle) */
             t->cj[k] = t->cj[0] + k;
         memset(t->cact, 0, t->ncand);
+        prev_settle(t);
         for (int a = 0; a < t->nprev; a++)
             t->cact[t->prev_list[a] - t->cj[0]] = 1;
         t->cact_stale = 0;
