@@ -349,6 +349,35 @@ typedef struct axis_state {
 
 typedef void (*push_fn)(bs_comfort *c, const double *a);
 
+#if defined(__GNUC__) && defined(__SSE2__)
+#define COMFORT_PAIRS 1
+/* Two doubles in one SSE2 register: each lane does IEEE double arithmetic,
+ * exactly as the scalar operations would. */
+typedef double v2d __attribute__((vector_size(16)));
+
+/* One biquad stage of two axes side by side: lane 0 the first present axis,
+ * lane 1 the second. */
+typedef struct biquad2 {
+    v2d b0, b1, b2, a1, a2;
+    v2d s1, s2;
+} biquad2;
+
+/* Two present axes with 3 + 3 or 3 + 4 stages (push_pair): their first three
+ * stages and their statistics in pairs, lane k for act[k]; the second axis'
+ * fourth stage stays in its cascade (act[1]->filter.q[3]). The axes' own
+ * fields other than the filter (ring, full, sums, peak, max_ms) are unused. */
+typedef struct pair_state {
+    biquad2 q[3];
+    v2d peak, s2, c2, s4, c4; /* the ksum2 fields of both axes: sums, compensations */
+    v2d full, max_ms;
+    v2d *ring;                /* the last win + 1 squared weighted samples of both */
+} pair_state;
+#define PAIRED(c) ((c)->paired)
+#else
+#define COMFORT_PAIRS 0
+#define PAIRED(c) 0
+#endif
+
 struct bs_comfort {
     push_fn push;      /* bs_comfort_push for these axes and filters (choose_push) */
     double rate, dt;
@@ -363,6 +392,10 @@ struct bs_comfort {
     size_t pos;        /* next ring slot to write (holds the oldest sample) */
     double max_comb_ms;/* largest sum over axes of the running mean squares */
     size_t n;
+#if COMFORT_PAIRS
+    int paired;        /* the two present axes run side by side in pr (pair_state) */
+    pair_state pr;
+#endif
 };
 
 static push_fn choose_push(const bs_comfort *c);
@@ -419,8 +452,30 @@ bs_comfort *bs_comfort_create(double rate, const int present[BS_COMFORT_AXES],
         c->ax[j].axis = j;
         c->act[c->nact++] = &c->ax[j];
         make_cascade(c->weighting[j], rate, &c->ax[j].filter);
-        c->ax[j].ring = malloc(c->len * sizeof *c->ax[j].ring);
-        if (!c->ax[j].ring) {
+    }
+#if COMFORT_PAIRS
+    c->paired = c->nact == 2 && c->win > 0 && c->act[0]->filter.n == 3 &&
+                (c->act[1]->filter.n == 3 || c->act[1]->filter.n == 4);
+    if (c->paired) {
+        for (int i = 0; i < 3; i++) {
+            const biquad *q0 = &c->act[0]->filter.q[i], *q1 = &c->act[1]->filter.q[i];
+            c->pr.q[i] = (biquad2){ { q0->b0, q1->b0 }, { q0->b1, q1->b1 }, { q0->b2, q1->b2 },
+                                    { q0->a1, q1->a1 }, { q0->a2, q1->a2 }, { 0, 0 }, { 0, 0 } };
+        }
+        /* 16-byte aligned: the size is a multiple of it */
+        c->pr.ring = aligned_alloc(sizeof(v2d), c->len * sizeof *c->pr.ring);
+        if (!c->pr.ring) {
+            bs_error_set(err, BS_ENOMEM, "comfort: out of memory (window of %zu samples)",
+                         c->len);
+            bs_comfort_free(c);
+            return NULL;
+        }
+    }
+#endif
+    for (int k = 0; k < c->nact && !PAIRED(c); k++) {
+        axis_state *a = c->act[k];
+        a->ring = malloc(c->len * sizeof *a->ring);
+        if (!a->ring) {
             bs_error_set(err, BS_ENOMEM, "comfort: out of memory (window of %zu samples)",
                          c->len);
             bs_comfort_free(c);
@@ -438,6 +493,9 @@ void bs_comfort_free(bs_comfort *c)
         return;
     for (int j = 0; j < BS_COMFORT_AXES; j++)
         free(c->ax[j].ring);
+#if COMFORT_PAIRS
+    free(c->pr.ring);
+#endif
     free(c);
 }
 
@@ -450,22 +508,28 @@ void bs_comfort_reset(bs_comfort *c)
         if (!c->present[j])
             continue;
         cascade_reset(&a->filter);
-        memset(a->ring, 0, c->len * sizeof *a->ring);
+        if (a->ring)
+            memset(a->ring, 0, c->len * sizeof *a->ring);
         a->full = 0;
         a->sums = (ksum2){ { 0, 0 }, { 0, 0 } };
         a->peak = 0;
         a->max_ms = 0;
     }
+#if COMFORT_PAIRS
+    if (c->paired) {
+        pair_state *p = &c->pr;
+        for (int i = 0; i < 3; i++)
+            p->q[i].s1 = p->q[i].s2 = (v2d){ 0, 0 };
+        memset(p->ring, 0, c->len * sizeof *p->ring);
+        p->peak = p->s2 = p->c2 = p->s4 = p->c4 = p->full = p->max_ms = (v2d){ 0, 0 };
+    }
+#endif
     c->pos = 0;
     c->max_comb_ms = 0;
     c->n = 0;
 }
 
-#if defined(__GNUC__) && defined(__SSE2__)
-/* Two doubles in one SSE2 register: each lane does IEEE double arithmetic,
- * exactly as the scalar operations would. */
-typedef double v2d __attribute__((vector_size(16)));
-
+#if COMFORT_PAIRS
 /* The two doubles of q from byte offset off. */
 static inline v2d v2d_load(const biquad *q, size_t off)
 {
@@ -656,6 +720,114 @@ PUSH_FIXED(push_3_3, 2, 3, 3, 0)
 PUSH_FIXED(push_3_4, 2, 3, 4, 0)
 #undef PUSH_FIXED
 
+#if COMFORT_PAIRS
+/* a + b and a - b on both lanes with a as the first operand of ADDPD/SUBPD,
+ * whose result is the first operand's NaN when both are NaN: the order the
+ * scalar code of push_3_4 compiled to, which decides a NaN result's sign and
+ * payload (GCC may swap the operands of a + b written in C). */
+static inline __attribute__((always_inline)) v2d add_first(v2d a, v2d b)
+{
+    __asm__("addpd %1, %0" : "+x"(a) : "xm"(b));
+    return a;
+}
+
+static inline __attribute__((always_inline)) v2d sub_first(v2d a, v2d b)
+{
+    __asm__("subpd %1, %0" : "+x"(a) : "xm"(b));
+    return a;
+}
+
+/* ksum2_add's step on the pairs (s, c) with the terms x, each lane as the
+ * scalar code ran: t = x + s, c = ((big - t) + small) + c. */
+static inline __attribute__((always_inline)) void ksum_pair(v2d *s, v2d *c, v2d x)
+{
+    v2d t = add_first(x, *s);
+    v2d big = (v2d)_mm_max_pd((__m128d)x, (__m128d)*s);
+    v2d small = (v2d)_mm_min_pd((__m128d)x, (__m128d)*s);
+    *c = add_first(add_first(sub_first(big, t), small), *c);
+    *s = t;
+}
+
+/* push_ring and axis_push for the two paired axes (c->paired): lane k of
+ * every pair does axis_push's operations for act[k], in the order they ran
+ * in. n1 is the second axis' stage count (3 or 4); wrap: the ring wraps
+ * around with this sample (RING_WRAP; otherwise RING_PLAIN). */
+static inline __attribute__((always_inline)) void
+push_pair(bs_comfort *c, const double *a, size_t next, int wrap, int n1)
+{
+    pair_state *p = &c->pr;
+    size_t pos = c->pos;
+    v2d x = { a[c->act[0]->axis], a[c->act[1]->axis] };
+    for (int i = 0; i < 3; i++) { /* cascade_step's body on both */
+        biquad2 *q = &p->q[i];
+        v2d y = add_first(q->b0 * x, q->s1);
+        q->s1 = add_first(sub_first(q->b1 * x, q->a1 * y), q->s2);
+        q->s2 = sub_first(q->b2 * x, q->a2 * y);
+        x = y;
+    }
+    if (n1 == 4) {
+        v2d xx = { x[1], x[1] };
+        xx = biquad_step2(&c->act[1]->filter.q[3], xx);
+        x[1] = xx[0];
+    }
+    v2d y = x, q = y * y;
+    v2d ay = (v2d)_mm_andnot_pd(_mm_set1_pd(-0.0), (__m128d)y); /* fabs */
+    /* axis_push's test: the peak becomes ay if ay > peak or ay is NaN. MAXPD
+     * (peak > ay ? peak : ay) does that, and keeps a NaN peak only if ay is
+     * NaN: that is always so, since a NaN output leaves the last stage's
+     * state NaN, and with it every later output. */
+    p->peak = (v2d)_mm_max_pd((__m128d)p->peak, (__m128d)ay);
+    ksum_pair(&p->s2, &p->c2, q);
+    ksum_pair(&p->s4, &p->c4, q * q);
+    v2d *r = p->ring;
+    v2d fsample = r[next];
+    v2d full = add_first(sub_first(q, fsample), p->full);
+    r[pos] = q;
+    if (wrap) { /* next is 0: the sum over i = 1 .. len - 1, in that order */
+        v2d sum = { 0, 0 };
+        size_t len = c->len, i = 1;
+        for (; i + 4 <= len; i += 4) {
+            sum = add_first(sum, r[i]);
+            sum = add_first(sum, r[i + 1]);
+            sum = add_first(sum, r[i + 2]);
+            sum = add_first(sum, r[i + 3]);
+        }
+        for (; i < len; i++)
+            sum = add_first(sum, r[i]);
+        full = sum;
+    }
+    p->full = full;
+    v2d frac = { c->frac, c->frac }, dt = { c->dt, c->dt };
+    v2d ms = add_first(full, frac * fsample) * dt / COMFORT_TAU;
+    ms = (v2d)_mm_andnot_pd(_mm_cmplt_pd((__m128d)ms, _mm_setzero_pd()), (__m128d)ms); /* < 0: 0 */
+    /* the largest becomes ms if ms > it or ms is NaN */
+    __m128d mx = (__m128d)p->max_ms,
+            up = _mm_or_pd(_mm_cmpgt_pd((__m128d)ms, mx), _mm_cmpunord_pd((__m128d)ms, (__m128d)ms));
+    p->max_ms = (v2d)_mm_or_pd(_mm_and_pd(up, (__m128d)ms), _mm_andnot_pd(up, mx));
+    /* comb = (0 + ms[0]) + ms[1], ADDSD keeping comb's NaN as push_ring's did */
+    __m128d comb = _mm_add_sd(_mm_setzero_pd(), (__m128d)ms);
+    __asm__("addsd %1, %0" : "+x"(comb) : "x"(_mm_unpackhi_pd((__m128d)ms, (__m128d)ms)));
+    double cm = _mm_cvtsd_f64(comb), cmx = c->max_comb_ms;
+    if (!(cm <= cmx) && (cm > cmx || isnan(cm)))
+        c->max_comb_ms = cm;
+    c->pos = next;
+    c->n++;
+}
+
+#define PUSH_PAIR(name, n1)                                                                      \
+    static void name(bs_comfort *c, const double *a)                                             \
+    {                                                                                            \
+        size_t next = ring_next(c);                                                              \
+        if (next == 0)                                                                           \
+            push_pair(c, a, next, 1, n1);                                                        \
+        else                                                                                     \
+            push_pair(c, a, next, 0, n1);                                                        \
+    }
+PUSH_PAIR(push_pair_3_3, 3)
+PUSH_PAIR(push_pair_3_4, 4)
+#undef PUSH_PAIR
+#endif
+
 /* The push function for c's axes and window. */
 static push_fn choose_push(const bs_comfort *c)
 {
@@ -667,6 +839,10 @@ static push_fn choose_push(const bs_comfort *c)
         { 1, { 4, 0, 0 }, push_4 },    { 2, { 3, 3, 0 }, push_3_3 },
         { 2, { 3, 4, 0 }, push_3_4 },
     };
+#if COMFORT_PAIRS
+    if (c->paired)
+        return c->act[1]->filter.n == 4 ? push_pair_3_4 : push_pair_3_3;
+#endif
     if (c->win == 0)
         return push_any;
     for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) {
@@ -696,9 +872,20 @@ void bs_comfort_get(const bs_comfort *c, bs_comfort_result *res)
         const axis_state *s = &c->ax[j];
         bs_comfort_metrics *m = &res->axis[j];
         double s2 = s->sums.s[0] + s->sums.c[0], s4 = s->sums.s[1] + s->sums.c[1];
-        m->peak = s->peak;
+        double peak = s->peak, max_ms = s->max_ms;
+#if COMFORT_PAIRS
+        if (c->paired) {
+            int k = s == c->act[1];
+            const pair_state *p = &c->pr;
+            s2 = p->s2[k] + p->c2[k];
+            s4 = p->s4[k] + p->c4[k];
+            peak = p->peak[k];
+            max_ms = p->max_ms[k];
+        }
+#endif
+        m->peak = peak;
         m->rms = sqrt(s2 / (double)c->n);
-        m->mtvv = sqrt(s->max_ms);
+        m->mtvv = sqrt(max_ms);
         if (!(m->mtvv >= m->rms) && !isnan(m->mtvv)) {
             m->mtvv = m->rms;
             res->mtvv_is_rms = 1;
