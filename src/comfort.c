@@ -28,6 +28,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -362,15 +363,20 @@ typedef struct biquad2 {
     v2d s1, s2;
 } biquad2;
 
-/* Two present axes with 3 + 3 or 3 + 4 stages (push_pair): their first three
- * stages and their statistics in pairs, lane k for act[k]; the second axis'
- * fourth stage stays in its cascade (act[1]->filter.q[3]). The axes' own
- * fields other than the filter (ring, full, sums, peak, max_ms) are unused. */
+/* Two present axes with 3 + 3 or 3 + 4 stages (push_pair): their filters and
+ * statistics in pairs, lane k for act[k]. With 3 + 4, q[3] is the second
+ * axis' fourth stage in lane 1 and the identity in lane 0: y = 1 x + -0 with
+ * s1 put back to -0 after each step (x + -0 is x for every x, NaN and -0
+ * included). The axes' own states (filter, ring, full, sums, peak, max_ms)
+ * are unused. */
 typedef struct pair_state {
-    biquad2 q[3];
+    biquad2 q[4];
     v2d peak, s2, c2, s4, c4; /* the ksum2 fields of both axes: sums, compensations */
     v2d full, max_ms;
+    v2d frac, dt;             /* c->frac, c->dt in both lanes */
     v2d *ring;                /* the last win + 1 squared weighted samples of both */
+    int axis[2];              /* act[0]->axis, act[1]->axis */
+    int n1;                   /* the second axis' stage count: 3 or 4 */
 } pair_state;
 #define PAIRED(c) ((c)->paired)
 #else
@@ -457,11 +463,19 @@ bs_comfort *bs_comfort_create(double rate, const int present[BS_COMFORT_AXES],
     c->paired = c->nact == 2 && c->win > 0 && c->act[0]->filter.n == 3 &&
                 (c->act[1]->filter.n == 3 || c->act[1]->filter.n == 4);
     if (c->paired) {
-        for (int i = 0; i < 3; i++) {
-            const biquad *q0 = &c->act[0]->filter.q[i], *q1 = &c->act[1]->filter.q[i];
-            c->pr.q[i] = (biquad2){ { q0->b0, q1->b0 }, { q0->b1, q1->b1 }, { q0->b2, q1->b2 },
-                                    { q0->a1, q1->a1 }, { q0->a2, q1->a2 }, { 0, 0 }, { 0, 0 } };
+        pair_state *p = &c->pr;
+        p->n1 = c->act[1]->filter.n;
+        for (int i = 0; i < p->n1; i++) {
+            static const biquad one = { 1, 0, 0, 0, 0, 0, 0, -0.0 };
+            const biquad *q0 = i < 3 ? &c->act[0]->filter.q[i] : &one;
+            const biquad *q1 = &c->act[1]->filter.q[i];
+            p->q[i] = (biquad2){ { q0->b0, q1->b0 }, { q0->b1, q1->b1 }, { q0->b2, q1->b2 },
+                                 { q0->a1, q1->a1 }, { q0->a2, q1->a2 }, { 0, 0 }, { 0, 0 } };
         }
+        p->frac = (v2d){ c->frac, c->frac };
+        p->dt = (v2d){ c->dt, c->dt };
+        p->axis[0] = c->act[0]->axis;
+        p->axis[1] = c->act[1]->axis;
         /* 16-byte aligned: the size is a multiple of it */
         c->pr.ring = aligned_alloc(sizeof(v2d), c->len * sizeof *c->pr.ring);
         if (!c->pr.ring) {
@@ -518,8 +532,10 @@ void bs_comfort_reset(bs_comfort *c)
 #if COMFORT_PAIRS
     if (c->paired) {
         pair_state *p = &c->pr;
-        for (int i = 0; i < 3; i++)
+        for (int i = 0; i < p->n1; i++)
             p->q[i].s1 = p->q[i].s2 = (v2d){ 0, 0 };
+        if (p->n1 == 4)
+            p->q[3].s1[0] = -0.0; /* the identity's */
         memset(p->ring, 0, c->len * sizeof *p->ring);
         p->peak = p->s2 = p->c2 = p->s4 = p->c4 = p->full = p->max_ms = (v2d){ 0, 0 };
     }
@@ -743,9 +759,22 @@ static inline __attribute__((always_inline)) void ksum_pair(v2d *s, v2d *c, v2d 
 {
     v2d t = add_first(x, *s);
     v2d big = (v2d)_mm_max_pd((__m128d)x, (__m128d)*s);
-    v2d small = (v2d)_mm_min_pd((__m128d)x, (__m128d)*s);
+    /* MINPD (s, x) rather than (x, s): the same value when neither is NaN (x
+     * = s: both +0 or the same number, as no term or sum is -0); with a NaN,
+     * t and big - t are NaN, and the sum keeps big - t's NaN, not small's */
+    v2d small = (v2d)_mm_min_pd((__m128d)*s, (__m128d)x);
     *c = add_first(add_first(sub_first(big, t), small), *c);
     *s = t;
+}
+
+/* One step of the paired stage q on the inputs x (cascade_step's body on
+ * both lanes); returns the outputs. */
+static inline __attribute__((always_inline)) v2d biquad2_step(biquad2 *q, v2d x)
+{
+    v2d y = add_first(q->b0 * x, q->s1);
+    q->s1 = add_first(sub_first(q->b1 * x, q->a1 * y), q->s2);
+    q->s2 = sub_first(q->b2 * x, q->a2 * y);
+    return y;
 }
 
 /* push_ring and axis_push for the two paired axes (c->paired): lane k of
@@ -757,21 +786,19 @@ push_pair(bs_comfort *c, const double *a, size_t next, int wrap, int n1)
 {
     pair_state *p = &c->pr;
     size_t pos = c->pos;
-    v2d x = { a[c->act[0]->axis], a[c->act[1]->axis] };
-    for (int i = 0; i < 3; i++) { /* cascade_step's body on both */
-        biquad2 *q = &p->q[i];
-        v2d y = add_first(q->b0 * x, q->s1);
-        q->s1 = add_first(sub_first(q->b1 * x, q->a1 * y), q->s2);
-        q->s2 = sub_first(q->b2 * x, q->a2 * y);
-        x = y;
+    v2d y = { a[p->axis[0]], a[p->axis[1]] };
+    for (int i = 0; i < 3; i++)
+        y = biquad2_step(&p->q[i], y);
+    if (n1 == 4) { /* lane 0: the identity, its s1 back to -0 */
+        static const union { uint64_t u[2]; v2d v; } keep1 = { { 0, ~(uint64_t)0 } };
+        static const v2d mz0 = { -0.0, 0 };
+        y = biquad2_step(&p->q[3], y);
+        p->q[3].s1 = (v2d)_mm_or_pd(_mm_and_pd((__m128d)p->q[3].s1, (__m128d)keep1.v), (__m128d)mz0);
     }
-    if (n1 == 4) {
-        v2d xx = { x[1], x[1] };
-        xx = biquad_step2(&c->act[1]->filter.q[3], xx);
-        x[1] = xx[0];
-    }
-    v2d y = x, q = y * y;
-    v2d ay = (v2d)_mm_andnot_pd(_mm_set1_pd(-0.0), (__m128d)y); /* fabs */
+    v2d q = y * y;
+    static const union { uint64_t u[2]; v2d v; } absmask = { { ~(uint64_t)0 >> 1, ~(uint64_t)0 >> 1 } };
+    v2d ay = y; /* fabs (ANDPD with the constant in memory, not built from a scalar) */
+    __asm__("andpd %1, %0" : "+x"(ay) : "m"(absmask.v));
     /* axis_push's test: the peak becomes ay if ay > peak or ay is NaN. MAXPD
      * (peak > ay ? peak : ay) does that, and keeps a NaN peak only if ay is
      * NaN: that is always so, since a NaN output leaves the last stage's
@@ -797,17 +824,19 @@ push_pair(bs_comfort *c, const double *a, size_t next, int wrap, int n1)
         full = sum;
     }
     p->full = full;
-    v2d frac = { c->frac, c->frac }, dt = { c->dt, c->dt };
-    v2d ms = add_first(full, frac * fsample) * dt / COMFORT_TAU;
-    ms = (v2d)_mm_andnot_pd(_mm_cmplt_pd((__m128d)ms, _mm_setzero_pd()), (__m128d)ms); /* < 0: 0 */
-    /* the largest becomes ms if ms > it or ms is NaN */
-    __m128d mx = (__m128d)p->max_ms,
-            up = _mm_or_pd(_mm_cmpgt_pd((__m128d)ms, mx), _mm_cmpunord_pd((__m128d)ms, (__m128d)ms));
-    p->max_ms = (v2d)_mm_or_pd(_mm_and_pd(up, (__m128d)ms), _mm_andnot_pd(up, mx));
-    /* comb = (0 + ms[0]) + ms[1], ADDSD keeping comb's NaN as push_ring's did */
-    __m128d comb = _mm_add_sd(_mm_setzero_pd(), (__m128d)ms);
-    __asm__("addsd %1, %0" : "+x"(comb) : "x"(_mm_unpackhi_pd((__m128d)ms, (__m128d)ms)));
-    double cm = _mm_cvtsd_f64(comb), cmx = c->max_comb_ms;
+    v2d ms = add_first(full, p->frac * fsample) * p->dt / COMFORT_TAU;
+    /* if (ms < 0) ms = 0: MAXPD (0, ms) is 0 > ms ? 0 : ms, which keeps a NaN and -0 */
+    ms = (v2d)_mm_max_pd(_mm_setzero_pd(), (__m128d)ms);
+    double ms0 = ms[0], ms1 = ms[1];
+    if (!(ms0 <= p->max_ms[0]) && (ms0 > p->max_ms[0] || isnan(ms0)))
+        p->max_ms[0] = ms0;
+    if (!(ms1 <= p->max_ms[1]) && (ms1 > p->max_ms[1] || isnan(ms1)))
+        p->max_ms[1] = ms1;
+    /* push_ring's comb = (0 + ms0) + ms1 as ms0 + ms1, keeping ms0's NaN as
+     * ADDSD there did: they differ only in the sign of a zero sum, which
+     * never passes the test below (max_comb_ms is +0, positive or NaN) */
+    double cm = ms0, cmx = c->max_comb_ms;
+    __asm__("addsd %1, %0" : "+x"(cm) : "x"(ms1));
     if (!(cm <= cmx) && (cm > cmx || isnan(cm)))
         c->max_comb_ms = cm;
     c->pos = next;
@@ -841,7 +870,7 @@ static push_fn choose_push(const bs_comfort *c)
     };
 #if COMFORT_PAIRS
     if (c->paired)
-        return c->act[1]->filter.n == 4 ? push_pair_3_4 : push_pair_3_3;
+        return c->pr.n1 == 4 ? push_pair_3_4 : push_pair_3_3;
 #endif
     if (c->win == 0)
         return push_any;
