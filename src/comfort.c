@@ -843,12 +843,13 @@ push_pair(bs_comfort *c, const double *a, size_t next, int wrap, int n1)
     c->n++;
 }
 
+/* (ring_next, tested once) */
 #define PUSH_PAIR(name, n1)                                                                      \
     static void name(bs_comfort *c, const double *a)                                             \
     {                                                                                            \
-        size_t next = ring_next(c);                                                              \
-        if (next == 0)                                                                           \
-            push_pair(c, a, next, 1, n1);                                                        \
+        size_t next = c->pos + 1;                                                                \
+        if (next == c->len)                                                                      \
+            push_pair(c, a, 0, 1, n1);                                                           \
         else                                                                                     \
             push_pair(c, a, next, 0, n1);                                                        \
     }

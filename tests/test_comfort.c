@@ -580,6 +580,89 @@ static void test_streaming(void **state)
     free(az);
 }
 
+/* Two present axes run side by side (the usual Wd + Wk, and Wd + Wd), each
+ * axis exactly as it runs alone: its metrics are bit for bit those of a
+ * one-axis object fed the same samples, over records whose 1 s window wraps
+ * around several times, at an integer and a fractional window. A NaN or an
+ * infinity in one axis poisons that axis only (the metrics it gives are NaN)
+ * and leaves the other bit for bit as it is alone. */
+static void check_axis_alone(const bs_comfort_result *two, const bs_comfort_result *one, int j,
+                             int poisoned)
+{
+    const bs_comfort_metrics *a = &two->axis[j], *b = &one->axis[j];
+    if (poisoned) {
+        assert_true(isnan(a->rms) && isnan(a->mtvv) && isnan(a->vdv));
+        assert_true(isnan(b->rms) && isnan(b->mtvv) && isnan(b->vdv));
+        assert_true(a->peak == b->peak || (isnan(a->peak) && isnan(b->peak)));
+        return;
+    }
+    if (memcmp(a, b, sizeof *a) != 0)
+        fail_msg("axis %d paired: peak %a rms %a mtvv %a vdv %a; alone: %a %a %a %a", j, a->peak,
+                 a->rms, a->mtvv, a->vdv, b->peak, b->rms, b->mtvv, b->vdv);
+}
+
+static void test_paired_axes(void **state)
+{
+    (void)state;
+    const double rates[] = { 2000, 437.25 };
+    const struct {
+        int j0, j1;
+        bs_weighting w0, w1;
+    } pairs[] = { { 0, 2, BS_WEIGHT_WD, BS_WEIGHT_WK }, { 0, 1, BS_WEIGHT_WD, BS_WEIGHT_WD } };
+    const double bad[] = { 0, NAN, INFINITY, -INFINITY }; /* 0: none */
+    for (size_t r = 0; r < sizeof rates / sizeof rates[0]; r++) {
+        const size_t n = (size_t)(3.6 * rates[r]), at = n / 2;
+        double *u = malloc(n * sizeof *u), *v = malloc(n * sizeof *v);
+        assert_non_null(u);
+        assert_non_null(v);
+        noise(u, n, 11 + r, 2);
+        noise(v, n, 12 + r, 5);
+        for (size_t p = 0; p < sizeof pairs / sizeof pairs[0]; p++)
+            for (size_t b = 0; b < sizeof bad / sizeof bad[0]; b++)
+                for (int into = 0; into < 2; into++) { /* the axis that gets the bad value */
+                    int j0 = pairs[p].j0, j1 = pairs[p].j1;
+                    int both[3] = { 0 }, only0[3] = { 0 }, only1[3] = { 0 };
+                    bs_weighting w[3] = { BS_WEIGHT_WD, BS_WEIGHT_WD, BS_WEIGHT_WK };
+                    both[j0] = both[j1] = only0[j0] = only1[j1] = 1;
+                    w[j0] = pairs[p].w0;
+                    w[j1] = pairs[p].w1;
+                    bs_comfort *c2 = bs_comfort_create(rates[r], both, w, NULL);
+                    bs_comfort *c0 = bs_comfort_create(rates[r], only0, w, NULL);
+                    bs_comfort *c1 = bs_comfort_create(rates[r], only1, w, NULL);
+                    assert_non_null(c2);
+                    assert_non_null(c0);
+                    assert_non_null(c1);
+                    for (size_t i = 0; i < n; i++) {
+                        double a[3] = { 0, 0, 0 };
+                        a[j0] = u[i];
+                        a[j1] = v[i];
+                        if (b > 0 && i == at)
+                            a[into ? j1 : j0] = bad[b];
+                        bs_comfort_push(c2, a);
+                        bs_comfort_push(c0, a);
+                        bs_comfort_push(c1, a);
+                    }
+                    bs_comfort_result r2, r0, r1;
+                    bs_comfort_get(c2, &r2);
+                    bs_comfort_get(c0, &r0);
+                    bs_comfort_get(c1, &r1);
+                    check_axis_alone(&r2, &r0, j0, b > 0 && into == 0);
+                    check_axis_alone(&r2, &r1, j1, b > 0 && into == 1);
+                    if (b == 0) /* the combined values from the axes' own */
+                        assert_true(r2.combined_rms ==
+                                    sqrt(r0.axis[j0].rms * r0.axis[j0].rms +
+                                         r1.axis[j1].rms * r1.axis[j1].rms));
+                    else
+                        assert_true(isnan(r2.combined_mtvv) && isnan(r2.combined_rms));
+                    bs_comfort_free(c2);
+                    bs_comfort_free(c0);
+                    bs_comfort_free(c1);
+                }
+        free(u);
+        free(v);
+    }
+}
+
 /* A long record (2e6 samples, 2000 s at 1 kHz; the ring wraps 2000 times):
  * noise of amplitude 1 with a loud second at the very end, so that the MTVV
  * is the last window's. It equals a fresh sum over the filter's output to
@@ -846,6 +929,7 @@ int main(void)
         cmocka_unit_test(test_combined_separate_events),
         cmocka_unit_test(test_mtvv_brute_force),
         cmocka_unit_test(test_streaming),
+        cmocka_unit_test(test_paired_axes),
         cmocka_unit_test(test_long_record),
         cmocka_unit_test(test_unweighted_window),
         cmocka_unit_test(test_short_record),
