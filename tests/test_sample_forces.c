@@ -9,10 +9,10 @@
  * is the quantity's range: the forward push of a motorcycle tyre, a few N
  * against a braking force of a kN, is measured against that kN). Events
  * (lift-off, rim contact, stops, scrape) must be the same. Measured on these
- * cases: 3.7e-10 on the paper's study (its F_z max at 8 km/h), no change
+ * cases: 4.4e-9 on the paper's study (its F_z max at 8 km/h), no change
  * at all on the others; over every shipped vehicle with every shipped bump
  * at 10, 25, 40 and 60 km/h, coasting and at constant speed (make
- * sample-forces-sweep: 220 scenarios, 880 crossings): at most 1.1e-6.
+ * sample-forces-sweep: 220 scenarios, 880 crossings): at most 9.6e-7.
  *
  * And the interpolation must be in effect: the tyre is solved at fewer than
  * 80 % of the evaluations it takes when solved at every sample. */
