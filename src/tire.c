@@ -965,6 +965,8 @@ static int ray_bracket_near(const bs_tire *t, double x, double z, int *hint)
  * lastj) in cj. */
 static __attribute__((noinline)) void cj_fill(int *cj, int from, int nc, int lastj)
 {
+    if (from >= nc) /* nothing to write (lastj may be the non-list's INT_MAX) */
+        return;
     const int base = lastj - (nc - 1);
     for (int k = from; k < nc; k++)
         cj[k] = base + k;
