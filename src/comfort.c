@@ -440,7 +440,10 @@ bs_comfort *bs_comfort_create(double rate, const int present[BS_COMFORT_AXES],
                      "would hold more than 1e9 samples)", rate);
         return NULL;
     }
-    bs_comfort *c = calloc(1, sizeof *c);
+    /* aligned for the SSE2 pairs (malloc's alignment need not be theirs) */
+    bs_comfort *c = aligned_alloc(_Alignof(bs_comfort), sizeof *c);
+    if (c)
+        memset(c, 0, sizeof *c);
     if (!c) {
         bs_error_set(err, BS_ENOMEM, "comfort: out of memory");
         return NULL;
