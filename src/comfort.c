@@ -692,9 +692,14 @@ push_ring(bs_comfort *c, const double *a, size_t next, int ring, int nax, int n0
         if (nax > 2)
             comb += axis_push(c, p[2], a[p[2]->axis], pos, next, ring, n2);
     }
-    double mx = c->max_comb_ms;
-    if (!(comb <= mx) && (comb > mx || isnan(comb)))
-        c->max_comb_ms = comb;
+    /* one axis: comb is 0 + its ms, so max_comb_ms would be its max_ms (the
+     * same tests on the same values; 0 + ms differs from ms only for ms = -0,
+     * which neither keeps): bs_comfort_get takes that */
+    if (nax != 1) {
+        double mx = c->max_comb_ms;
+        if (!(comb <= mx) && (comb > mx || isnan(comb)))
+            c->max_comb_ms = comb;
+    }
     c->pos = next;
     c->n++;
 }
@@ -726,8 +731,8 @@ static void push_any(bs_comfort *c, const double *a)
 #define PUSH_FIXED(name, nax, n0, n1, n2)                                                        \
     static void name(bs_comfort *c, const double *a)                                             \
     {                                                                                            \
-        size_t next = ring_next(c);                                                              \
-        if (next == 0)                                                                           \
+        size_t next = c->pos + 1; /* ring_next, tested once */                                   \
+        if (next == c->len)                                                                      \
             push_any(c, a);                                                                      \
         else                                                                                     \
             push_ring(c, a, next, RING_PLAIN, nax, n0, n1, n2);                                  \
@@ -929,7 +934,7 @@ void bs_comfort_get(const bs_comfort *c, bs_comfort_result *res)
         c4 += s4 * c->dt;
     }
     res->combined_rms = sqrt(c2);
-    res->combined_mtvv = sqrt(c->max_comb_ms);
+    res->combined_mtvv = sqrt(c->nact == 1 ? c->act[0]->max_ms : c->max_comb_ms);
     if (!(res->combined_mtvv >= res->combined_rms) && !isnan(res->combined_mtvv)) {
         res->combined_mtvv = res->combined_rms;
         res->mtvv_is_rms = 1;
