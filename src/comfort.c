@@ -727,7 +727,8 @@ static void push_any(bs_comfort *c, const double *a)
 /* The usual filters (at rates above 200 Hz: Wd 3 stages, Wk 4, band 2) with
  * win > 0, straight; the ring's wrap-around goes to push_any. Not for three
  * axes: GCC then adds the axes' mean squares with other operands first, which
- * gives the other NaN's sign when two of them are NaN. */
+ * gives the other NaN's sign when two of them are NaN. With SSE2 the two-axis
+ * ones give way to push_pair_3_3 and push_pair_3_4 (choose_push). */
 #define PUSH_FIXED(name, nax, n0, n1, n2)                                                        \
     static void name(bs_comfort *c, const double *a)                                             \
     {                                                                                            \
