@@ -802,10 +802,14 @@ push_pair(bs_comfort *c, const double *a, size_t next, int wrap, int n1)
         static const union { uint64_t u[2]; v2d v; } keep1 = { { 0, ~(uint64_t)0 } };
         static const v2d mz0 = { -0.0, 0 };
         y = biquad2_step(&p->q[3], y);
-        p->q[3].s1 = (v2d)_mm_or_pd(_mm_and_pd((__m128d)p->q[3].s1, (__m128d)keep1.v), (__m128d)mz0);
+        __m128d s1 = _mm_and_pd((__m128d)p->q[3].s1, (__m128d)keep1.v);
+        p->q[3].s1 = (v2d)_mm_or_pd(s1, (__m128d)mz0);
     }
     v2d q = y * y;
-    static const union { uint64_t u[2]; v2d v; } absmask = { { ~(uint64_t)0 >> 1, ~(uint64_t)0 >> 1 } };
+    static const union {
+        uint64_t u[2];
+        v2d v;
+    } absmask = { { ~(uint64_t)0 >> 1, ~(uint64_t)0 >> 1 } };
     v2d ay = y; /* fabs (ANDPD with the constant in memory, not built from a scalar) */
     __asm__("andpd %1, %0" : "+x"(ay) : "m"(absmask.v));
     /* axis_push's test: the peak becomes ay if ay > peak or ay is NaN. MAXPD
@@ -817,7 +821,7 @@ push_pair(bs_comfort *c, const double *a, size_t next, int wrap, int n1)
     ksum_pair(&p->s4, &p->c4, q * q);
     v2d *r = p->ring;
     v2d fsample = r[next];
-    v2d full = add_first(sub_first(q, fsample), p->full);
+    v2d full = add_first(sub_first(q, fsample), p->full); /* full += q - fsample, so compiled */
     r[pos] = q;
     if (wrap) { /* next is 0: the sum over i = 1 .. len - 1, in that order */
         v2d sum = { 0, 0 };
