@@ -440,7 +440,10 @@ bs_comfort *bs_comfort_create(double rate, const int present[BS_COMFORT_AXES],
                      "would hold more than 1e9 samples)", rate);
         return NULL;
     }
-    bs_comfort *c = calloc(1, sizeof *c);
+    /* aligned for the SSE2 pairs (malloc's alignment need not be theirs) */
+    bs_comfort *c = aligned_alloc(_Alignof(bs_comfort), sizeof *c);
+    if (c)
+        memset(c, 0, sizeof *c);
     if (!c) {
         bs_error_set(err, BS_ENOMEM, "comfort: out of memory");
         return NULL;
@@ -689,9 +692,14 @@ push_ring(bs_comfort *c, const double *a, size_t next, int ring, int nax, int n0
         if (nax > 2)
             comb += axis_push(c, p[2], a[p[2]->axis], pos, next, ring, n2);
     }
-    double mx = c->max_comb_ms;
-    if (!(comb <= mx) && (comb > mx || isnan(comb)))
-        c->max_comb_ms = comb;
+    /* one axis: comb is 0 + its ms, so max_comb_ms would be its max_ms (the
+     * same tests on the same values; 0 + ms differs from ms only for ms = -0,
+     * which neither keeps): bs_comfort_get takes that */
+    if (nax != 1) {
+        double mx = c->max_comb_ms;
+        if (!(comb <= mx) && (comb > mx || isnan(comb)))
+            c->max_comb_ms = comb;
+    }
     c->pos = next;
     c->n++;
 }
@@ -719,12 +727,13 @@ static void push_any(bs_comfort *c, const double *a)
 /* The usual filters (at rates above 200 Hz: Wd 3 stages, Wk 4, band 2) with
  * win > 0, straight; the ring's wrap-around goes to push_any. Not for three
  * axes: GCC then adds the axes' mean squares with other operands first, which
- * gives the other NaN's sign when two of them are NaN. */
+ * gives the other NaN's sign when two of them are NaN. With SSE2 the two-axis
+ * ones give way to push_pair_3_3 and push_pair_3_4 (choose_push). */
 #define PUSH_FIXED(name, nax, n0, n1, n2)                                                        \
     static void name(bs_comfort *c, const double *a)                                             \
     {                                                                                            \
-        size_t next = ring_next(c);                                                              \
-        if (next == 0)                                                                           \
+        size_t next = c->pos + 1; /* ring_next, tested once */                                   \
+        if (next == c->len)                                                                      \
             push_any(c, a);                                                                      \
         else                                                                                     \
             push_ring(c, a, next, RING_PLAIN, nax, n0, n1, n2);                                  \
@@ -793,10 +802,14 @@ push_pair(bs_comfort *c, const double *a, size_t next, int wrap, int n1)
         static const union { uint64_t u[2]; v2d v; } keep1 = { { 0, ~(uint64_t)0 } };
         static const v2d mz0 = { -0.0, 0 };
         y = biquad2_step(&p->q[3], y);
-        p->q[3].s1 = (v2d)_mm_or_pd(_mm_and_pd((__m128d)p->q[3].s1, (__m128d)keep1.v), (__m128d)mz0);
+        __m128d s1 = _mm_and_pd((__m128d)p->q[3].s1, (__m128d)keep1.v);
+        p->q[3].s1 = (v2d)_mm_or_pd(s1, (__m128d)mz0);
     }
     v2d q = y * y;
-    static const union { uint64_t u[2]; v2d v; } absmask = { { ~(uint64_t)0 >> 1, ~(uint64_t)0 >> 1 } };
+    static const union {
+        uint64_t u[2];
+        v2d v;
+    } absmask = { { ~(uint64_t)0 >> 1, ~(uint64_t)0 >> 1 } };
     v2d ay = y; /* fabs (ANDPD with the constant in memory, not built from a scalar) */
     __asm__("andpd %1, %0" : "+x"(ay) : "m"(absmask.v));
     /* axis_push's test: the peak becomes ay if ay > peak or ay is NaN. MAXPD
@@ -808,7 +821,7 @@ push_pair(bs_comfort *c, const double *a, size_t next, int wrap, int n1)
     ksum_pair(&p->s4, &p->c4, q * q);
     v2d *r = p->ring;
     v2d fsample = r[next];
-    v2d full = add_first(sub_first(q, fsample), p->full);
+    v2d full = add_first(sub_first(q, fsample), p->full); /* full += q - fsample, so compiled */
     r[pos] = q;
     if (wrap) { /* next is 0: the sum over i = 1 .. len - 1, in that order */
         v2d sum = { 0, 0 };
@@ -926,7 +939,7 @@ void bs_comfort_get(const bs_comfort *c, bs_comfort_result *res)
         c4 += s4 * c->dt;
     }
     res->combined_rms = sqrt(c2);
-    res->combined_mtvv = sqrt(c->max_comb_ms);
+    res->combined_mtvv = sqrt(c->nact == 1 ? c->act[0]->max_ms : c->max_comb_ms);
     if (!(res->combined_mtvv >= res->combined_rms) && !isnan(res->combined_mtvv)) {
         res->combined_mtvv = res->combined_rms;
         res->mtvv_is_rms = 1;
