@@ -1424,20 +1424,34 @@ fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double 
      * place of (rf + |w|)^2; the margin 1e-12 (rf^2 + ww) covers that many
      * times over, so the test skips only segments the exact one would. */
     const double wskip = len2_max + 1e-12 * (rf2 + len2_max);
+    /* A segment (w = q - p, ww <= len2_max) whose ends are both farther
+     * than sqrt(far2) from the hub misses the disk: where its closest point
+     * lies inside it, |p.w| + |q.w| = ww, so its squared distance pp -
+     * (p.w)^2 / ww = qq - (q.w)^2 / ww is at least min(pp, qq) - ww / 4.
+     * The margin 1e-9 (rf^2 + len2_max) is far beyond the rounding of pp,
+     * qq and ww (and of fan_segment's own test, which would return at once
+     * for such a segment). */
+    const double far2 = rf2 + 0.25 * len2_max + 1e-9 * (rf2 + len2_max);
     size_t k = k0;
+    /* vertex k relative to the hub, carried from one segment to the next */
+    double px = X[k] - xh, pz = Z[k] - zh;
+    double pp = px * px + pz * pz;
     while (k < k1) {
-        double px = X[k] - xh, pz = Z[k] - zh;
         double qx = X[k + 1] - xh, qz = Z[k + 1] - zh;
         double q2 = qx * qx + qz * qz;
         k++;
         if (!(q2 <= rf2)) {
             /* q outside the disk: the segment misses it if p is outside too
              * and the closest point is an end (fan_segment's first test) */
-            double pp = px * px + pz * pz, wx = qx - px, wz = qz - pz;
-            double pw = px * wx + pz * wz;
-            if (pp > rf2 && (pw >= 0 || pw <= -(wx * wx + wz * wz)))
-                continue;
-            fan_segment(t, f, px, pz, qx, qz);
+            if (!(pp > far2 && q2 > far2)) {
+                double wx = qx - px, wz = qz - pz;
+                double pw = px * wx + pz * wz;
+                if (!(pp > rf2 && (pw >= 0 || pw <= -(wx * wx + wz * wz))))
+                    fan_segment(t, f, px, pz, qx, qz);
+            }
+            px = qx;
+            pz = qz;
+            pp = q2;
             continue;
         }
         fan_segment(t, f, px, pz, qx, qz);
@@ -1453,6 +1467,9 @@ fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double 
             fan_segment(t, f, px, pz, qx, qz);
             k++;
         }
+        px = qx;
+        pz = qz;
+        pp = qx * qx + qz * qz;
     }
 }
 
