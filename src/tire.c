@@ -1687,21 +1687,38 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
              * r (c, s), and -z and the previous -pz differ only in sign from
              * z - pz, so the square is the same */
             v2d scx = {sz, sx}, pnx = {-pz, px};
-            for (int k = k0 + 1; k < k1; k++) {
-                const double dr = cdelta[k + 1];
-                g = Kd * da - kb * (dl + dr);
-                if (g < 0)
-                    return 0;
-                cg[k] = g;
-                const v2d cs = v2d_load_a(rt + 2 * (j0 + k));
-                scx += g * cs;
-                const v2d nx = (rf - da) * cs;
-                const v2d dd = (nx - pnx) * (nx - pnx);
-                clen += sqrt_nn(dd[1] + dd[0]);
-                pnx = nx;
-                dl = da;
-                da = dr;
+            /* node k: the left, own and right delta dl, da, dr; two nodes a
+             * turn (the same operations in the same order as one at a
+             * time, without moving the values round) */
+#define WARM_NODE(k, dl, da, dr, pnx, nx)                                                          \
+    do {                                                                                          \
+        g = Kd * (da) - kb * ((dl) + (dr));                                                       \
+        if (g < 0)                                                                                \
+            return 0;                                                                             \
+        cg[k] = g;                                                                                \
+        const v2d cs_ = v2d_load_a(rt + 2 * (j0 + (k)));                                          \
+        scx += g * cs_;                                                                           \
+        nx = ((rf - (da)) * cs_);                                                                 \
+        const v2d dd_ = (nx - (pnx)) * (nx - (pnx));                                              \
+        clen += sqrt_nn(dd_[1] + dd_[0]);                                                         \
+    } while (0)
+            int k = k0 + 1;
+            for (; k + 1 < k1; k += 2) {
+                const double d2 = cdelta[k + 1], d3 = cdelta[k + 2];
+                v2d n1, n2;
+                WARM_NODE(k, dl, da, d2, pnx, n1);
+                WARM_NODE(k + 1, da, d2, d3, n1, n2);
+                pnx = n2;
+                dl = d2;
+                da = d3;
             }
+            if (k < k1) {
+                const double dr = cdelta[k + 1];
+                v2d n1;
+                WARM_NODE(k, dl, da, dr, pnx, n1);
+                pnx = n1;
+            }
+#undef WARM_NODE
             sz = scx[0];
             sx = scx[1];
             pz = -pnx[0];
@@ -1718,7 +1735,8 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
             const int k = A[a];
             const int kn = A[a + 1 < na ? a + 1 : 0], kp = A[a > 0 ? a - 1 : na - 1];
             const double g = list_force(t, k, kp, kn);
-            if (g < 0 || list_free_inside(t, k, kn) >= 0)
+            /* (no free candidate between neighbours: no call) */
+            if (g < 0 || (kn != k + 1 && list_free_inside(t, k, kn) >= 0))
                 return 0;
             cg[k] = g;
             WARM_SUM(k, g);
