@@ -22,6 +22,15 @@
  *    kept (the point itself, for the rim force's direction, by a second
  *    walk under rim contact). On level ground below the hub (beyond the
  *    profile's ends) the rays up to the end's bracket are cast directly.
+ *    The runs (fan_run) have a loop of their own without calls, which
+ *    keeps the list in pointers while every ray passed continues it with
+ *    the next ray, and then stores only delta (the rays, consecutive, are
+ *    written when asked for: fan_settle); their side tests are comparisons
+ *    of the products with a (cos, -sin) ray table (the sign of a rounded sum
+ *    is that of the exact one); off that path they return to a driver that
+ *    casts the rays by the general code. Out of order, rho keeps per node
+ *    the largest delta, which is rf minus the smallest distance (rf - r
+ *    rounds monotonically in r).
  * 2. The complementarity problem. K = K1 I + k_b L is tridiagonal and
  *    cyclic, so for a given contact set A the free nodes form arcs between
  *    contact nodes, and on an arc of m free nodes with end values a and b

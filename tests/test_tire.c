@@ -300,6 +300,52 @@ static void test_complementarity(void **state)
     bs_tire_free(t);
 }
 
+/* Fine teeth (4 mm apart, 6 mm high, steep faces) under the tyre: inside
+ * one run of vertices the ground turns back in angle seen from the hub at
+ * almost every tooth (a face ahead of the hub going down, one behind it
+ * going up), so the walk leaves its fast path inside runs again and again
+ * and keeps crossings out of order. The ground distances against the
+ * independent ray cast, the solution against its own conditions, and a warm
+ * traverse against a cold one bit for bit. */
+static void test_fine_teeth(void **state)
+{
+    (void)state;
+    enum { TEETH = 200 };
+    double x[3 * TEETH + 2], z[3 * TEETH + 2];
+    size_t n = 0;
+    x[n] = -0.45, z[n++] = 0.0;
+    for (int k = 0; k < TEETH; k++) {
+        double x0 = -0.4 + 0.004 * k;
+        x[n] = x0, z[n++] = 0.0;
+        x[n] = x0 + 0.0035, z[n++] = 0.006;
+        x[n] = x0 + 0.004 - 1e-4, z[n++] = 0.0;
+    }
+    x[n] = 0.45, z[n++] = 0.0;
+    bs_profile *p = poly(x, z, n);
+    bs_tire *w = make_tire(360, -1, -1), *c = make_tire(360, -1, -1);
+    bs_tire_set_warm_start(c, 0);
+    int checked = 0;
+    for (double xh = -0.2; xh < 0.2; xh += 0.0017) {
+        bs_tire_result a, b;
+        const double zh = 0.286 + 0.004 * sin(40 * xh);
+        assert_int_equal(bs_tire_solve(c, p, xh, zh, &b, NULL), BS_OK);
+        check_solution(c, &b);
+        check_ground(c, p, xh, zh);
+        assert_int_equal(bs_tire_solve(w, p, xh, zh, &a, NULL), BS_OK);
+        assert_false(a.flat);
+        assert_memory_equal(&a.fx, &b.fx, sizeof a.fx);
+        assert_memory_equal(&a.fz, &b.fz, sizeof a.fz);
+        assert_memory_equal(&a.deflection, &b.deflection, sizeof a.deflection);
+        assert_int_equal(a.contact_nodes, b.contact_nodes);
+        check_ground(w, p, xh, zh);
+        checked++;
+    }
+    assert_true(checked > 200);
+    bs_tire_free(w);
+    bs_tire_free(c);
+    bs_profile_free(p);
+}
+
 /* A warm-started traverse and one with every solve cold agree. */
 static void test_warm_cold(void **state)
 {
@@ -733,6 +779,7 @@ int main(void)
         cmocka_unit_test(test_warm_cold),
         cmocka_unit_test(test_warm_cold_high_n),
         cmocka_unit_test(test_warm_equals_cold),
+        cmocka_unit_test(test_fine_teeth),
         cmocka_unit_test(test_wall_beside_hub),
         cmocka_unit_test(test_convergence_in_n),
         cmocka_unit_test(test_calibration),
