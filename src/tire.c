@@ -938,6 +938,8 @@ static int ray_bracket_near(const bs_tire *t, double x, double z, int *hint)
  * lastj) in cj. */
 static __attribute__((noinline)) void cj_fill(int *cj, int from, int nc, int lastj)
 {
+    if (from >= nc)
+        return; /* (lastj may be INT_MIN or INT_MAX then) */
     const int base = lastj - (nc - 1);
     for (int k = from; k < nc; k++)
         cj[k] = base + k;
