@@ -22,6 +22,15 @@
  *    kept (the point itself, for the rim force's direction, by a second
  *    walk under rim contact). On level ground below the hub (beyond the
  *    profile's ends) the rays up to the end's bracket are cast directly.
+ *    The runs (fan_run) have a loop of their own without calls, which
+ *    keeps the list in pointers while every ray passed continues it with
+ *    the next ray, and then stores only delta (the rays, consecutive, are
+ *    written when asked for: fan_settle); their side tests are comparisons
+ *    of the products with a (cos, -sin) ray table (the sign of a rounded sum
+ *    is that of the exact one); off that path they return to a driver that
+ *    casts the rays by the general code. Out of order, rho keeps per node
+ *    the largest delta, which is rf minus the smallest distance (rf - r
+ *    rounds monotonically in r).
  * 2. The complementarity problem. K = K1 I + k_b L is tridiagonal and
  *    cyclic, so for a given contact set A the free nodes form arcs between
  *    contact nodes, and on an arc of m free nodes with end values a and b
@@ -965,8 +974,8 @@ static int ray_bracket_near(const bs_tire *t, double x, double z, int *hint)
  * lastj) in cj. */
 static __attribute__((noinline)) void cj_fill(int *cj, int from, int nc, int lastj)
 {
-    if (from >= nc) /* nothing to write (lastj may be the non-list's INT_MAX) */
-        return;
+    if (from >= nc)
+        return; /* (lastj may be INT_MIN or INT_MAX then) */
     const int base = lastj - (nc - 1);
     for (int k = from; k < nc; k++)
         cj[k] = base + k;
@@ -1462,20 +1471,34 @@ fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double 
      * place of (rf + |w|)^2; the margin 1e-12 (rf^2 + ww) covers that many
      * times over, so the test skips only segments the exact one would. */
     const double wskip = len2_max + 1e-12 * (rf2 + len2_max);
+    /* A segment (w = q - p, ww <= len2_max) whose ends are both farther
+     * than sqrt(far2) from the hub misses the disk: where its closest point
+     * lies inside it, |p.w| + |q.w| = ww, so its squared distance pp -
+     * (p.w)^2 / ww = qq - (q.w)^2 / ww is at least min(pp, qq) - ww / 4.
+     * The margin 1e-9 (rf^2 + len2_max) is far beyond the rounding of pp,
+     * qq and ww (and of fan_segment's own test, which would return at once
+     * for such a segment). */
+    const double far2 = rf2 + 0.25 * len2_max + 1e-9 * (rf2 + len2_max);
     size_t k = k0;
+    /* vertex k relative to the hub, carried from one segment to the next */
+    double px = X[k] - xh, pz = Z[k] - zh;
+    double pp = px * px + pz * pz;
     while (k < k1) {
-        double px = X[k] - xh, pz = Z[k] - zh;
         double qx = X[k + 1] - xh, qz = Z[k + 1] - zh;
         double q2 = qx * qx + qz * qz;
         k++;
         if (!(q2 <= rf2)) {
             /* q outside the disk: the segment misses it if p is outside too
              * and the closest point is an end (fan_segment's first test) */
-            double pp = px * px + pz * pz, wx = qx - px, wz = qz - pz;
-            double pw = px * wx + pz * wz;
-            if (pp > rf2 && (pw >= 0 || pw <= -(wx * wx + wz * wz)))
-                continue;
-            fan_segment(t, f, px, pz, qx, qz);
+            if (!(pp > far2 && q2 > far2)) {
+                double wx = qx - px, wz = qz - pz;
+                double pw = px * wx + pz * wz;
+                if (!(pp > rf2 && (pw >= 0 || pw <= -(wx * wx + wz * wz))))
+                    fan_segment(t, f, px, pz, qx, qz);
+            }
+            px = qx;
+            pz = qz;
+            pp = q2;
             continue;
         }
         fan_segment(t, f, px, pz, qx, qz);
@@ -1491,6 +1514,9 @@ fan_polyline(bs_tire *t, fan *f, const double *X, const double *Z, const double 
             fan_segment(t, f, px, pz, qx, qz);
             k++;
         }
+        px = qx;
+        pz = qz;
+        pp = qx * qx + qz * qz;
     }
 }
 
@@ -1708,21 +1734,38 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
              * r (c, s), and -z and the previous -pz differ only in sign from
              * z - pz, so the square is the same */
             v2d scx = {sz, sx}, pnx = {-pz, px};
-            for (int k = k0 + 1; k < k1; k++) {
-                const double dr = cdelta[k + 1];
-                g = Kd * da - kb * (dl + dr);
-                if (g < 0)
-                    return 0;
-                cg[k] = g;
-                const v2d cs = v2d_load_a(rt + 2 * (j0 + k));
-                scx += g * cs;
-                const v2d nx = (rf - da) * cs;
-                const v2d dd = (nx - pnx) * (nx - pnx);
-                clen += sqrt_nn(dd[1] + dd[0]);
-                pnx = nx;
-                dl = da;
-                da = dr;
+            /* node k: the left, own and right delta dl, da, dr; two nodes a
+             * turn (the same operations in the same order as one at a
+             * time, without moving the values round) */
+#define WARM_NODE(k, dl, da, dr, pnx, nx)                                                          \
+    do {                                                                                          \
+        g = Kd * (da) - kb * ((dl) + (dr));                                                       \
+        if (g < 0)                                                                                \
+            return 0;                                                                             \
+        cg[k] = g;                                                                                \
+        const v2d cs_ = v2d_load_a(rt + 2 * (j0 + (k)));                                          \
+        scx += g * cs_;                                                                           \
+        nx = ((rf - (da)) * cs_);                                                                 \
+        const v2d dd_ = (nx - (pnx)) * (nx - (pnx));                                              \
+        clen += sqrt_nn(dd_[1] + dd_[0]);                                                         \
+    } while (0)
+            int k = k0 + 1;
+            for (; k + 1 < k1; k += 2) {
+                const double d2 = cdelta[k + 1], d3 = cdelta[k + 2];
+                v2d n1, n2;
+                WARM_NODE(k, dl, da, d2, pnx, n1);
+                WARM_NODE(k + 1, da, d2, d3, n1, n2);
+                pnx = n2;
+                dl = d2;
+                da = d3;
             }
+            if (k < k1) {
+                const double dr = cdelta[k + 1];
+                v2d n1;
+                WARM_NODE(k, dl, da, dr, pnx, n1);
+                pnx = n1;
+            }
+#undef WARM_NODE
             sz = scx[0];
             sx = scx[1];
             pz = -pnx[0];
@@ -1739,7 +1782,8 @@ static int warm_verify(bs_tire *t, const int *A, int na, int k0, int k1, bs_tire
             const int k = A[a];
             const int kn = A[a + 1 < na ? a + 1 : 0], kp = A[a > 0 ? a - 1 : na - 1];
             const double g = list_force(t, k, kp, kn);
-            if (g < 0 || list_free_inside(t, k, kn) >= 0)
+            /* (no free candidate between neighbours: no call) */
+            if (g < 0 || (kn != k + 1 && list_free_inside(t, k, kn) >= 0))
                 return 0;
             cg[k] = g;
             WARM_SUM(k, g);
