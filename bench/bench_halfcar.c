@@ -94,10 +94,13 @@ int main(int argc, char **argv)
     printf("one 40 km/h crossing, median of %d:\n", trials);
     printf("  quarter car (belt)                      %8.3f ms  %6ld evaluations, %5.2f s simulated\n",
            tq[trials / 2] * 1e3, qs.rhs_evals, qs.duration_s);
-    printf("  half car (belt x 2, driver 4-DOF)       %8.3f ms  %6ld evaluations, %5.2f s simulated\n",
+    printf("  %-39s %8.3f ms  %6ld evaluations, %5.2f s simulated\n",
+           getenv("BENCH_NOSEAT") ? "half car (belt x 2, no seat)" : "half car (belt x 2, driver 4-DOF)",
            th[trials / 2] * 1e3, hsum.rhs_evals, hsum.duration_s);
-    printf("  ratio half / quarter                    %8.2f    (goal <= 2)\n",
-           th[trials / 2] / tq[trials / 2]);
+    printf("  ratio half / quarter                    %8.2f    (%s)\n",
+           th[trials / 2] / tq[trials / 2],
+           getenv("BENCH_NOSEAT") ? "issue 9's goal <= 2 is in instructions: make bench-instr"
+                                  : "with the driver; issue 9's goal is without a seat");
     free(tq);
     free(th);
     bs_half_sim_free(hs);
