@@ -16,7 +16,6 @@ struct bs_integrator {
     void *user;
     gsl_odeiv2_system sys;
     gsl_odeiv2_step *step;
-    gsl_odeiv2_control *con;
     unsigned ord;   /* the stepper's order, as GSL's control uses it */
     double h;       /* s, the adaptive step size carried from step to step */
     long rk4_steps;
@@ -55,9 +54,8 @@ bs_integrator *bs_integrator_create(const bs_run_def *run, size_t n, bs_ode_fn f
     it->sys.dimension = n;
     it->sys.params = it;
     it->step = gsl_odeiv2_step_alloc(T, n);
-    it->con = gsl_odeiv2_control_y_new(run->abs_tol, run->rel_tol);
     it->k2 = malloc(6 * n * sizeof *it->k2);
-    if (!it->step || !it->con || !it->k2) {
+    if (!it->step || !it->k2) {
         bs_integrator_free(it);
         return NULL;
     }
@@ -76,8 +74,6 @@ void bs_integrator_free(bs_integrator *it)
         return;
     if (it->step)
         gsl_odeiv2_step_free(it->step);
-    if (it->con)
-        gsl_odeiv2_control_free(it->con);
     free(it->k2);
     free(it);
 }
